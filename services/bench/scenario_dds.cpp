@@ -1,19 +1,14 @@
 #include "scenario_dds.h"
 
+#include "rotamag/dds/msg_convert.h"
 #include "rotamag/msg/coilPubSubTypes.h"
 #include "rotamag/msg/devicePubSubTypes.h"
 
 namespace rotamag::bench {
 
 namespace {
-Vec3 v3(const msg::Vector3& m) { return Vec3(m.x(), m.y(), m.z()); }
-msg::Vector3 toMsg(const Vec3& v) {
-  msg::Vector3 m;
-  m.x(v.x());
-  m.y(v.y());
-  m.z(v.z());
-  return m;
-}
+using dds::toMsg;
+Vec3 v3(const msg::Vector3& m) { return dds::fromMsg(m); }
 using Info = eprosima::fastdds::dds::SampleInfo;
 }  // namespace
 

@@ -8,6 +8,7 @@
 
 #include "rotamag/msg/coilPubSubTypes.h"
 #include "rotamag/msg/devicePubSubTypes.h"
+#include "rotamag/util/velocity_fit.h"
 
 namespace rotamag {
 namespace msg = rotamag::msg;
@@ -68,22 +69,12 @@ struct DdsSwimmerExperiment::Impl {
   // Least-squares slope of position against time.
   Vec3 slope() {
     std::lock_guard<std::mutex> lock(mutex);
-    if (samples.size() < 10) throw std::runtime_error("too few position samples for device '" + s.device_id + "'");
-    double tm = 0;
-    Vec3 pm = Vec3::Zero();
-    for (const auto& [t, p] : samples) {
-      tm += t;
-      pm += p;
-    }
-    tm /= samples.size();
-    pm /= samples.size();
-    double stt = 0;
-    Vec3 stp = Vec3::Zero();
-    for (const auto& [t, p] : samples) {
-      stt += (t - tm) * (t - tm);
-      stp += (t - tm) * (p - pm);
-    }
-    return stp / stt;
+    const auto v = samples.size() < 10 ? std::nullopt
+                                       : leastSquaresVelocity(samples.begin(), samples.end(),
+                                                              [](const auto& s) { return s.first; },
+                                                              [](const auto& s) { return s.second; });
+    if (!v) throw std::runtime_error("too few position samples for device '" + s.device_id + "'");
+    return *v;
   }
 };
 

@@ -162,6 +162,15 @@ int run(int argc, char** argv) {
   std::string path_file;
   path->add_option("file", path_file, "YAML: waypoints: [{position: [x,y,z], speed: s}, ...] (SI)")->required();
   path->add_option("--device", device, "device id");
+  double goal_tolerance = 0;  // [m]; 0 = the planner's configured tolerance
+  bool no_hold = false;
+  for (auto* sub : {goal, path}) {
+    sub->add_option("--tolerance", goal_tolerance,
+                    "the last waypoint counts as reached within this distance (m, or mm with --mm; 0 = planner default)")
+        ->check(CLI::NonNegativeNumber);
+    sub->add_flag("--no-hold", no_hold, "once reached, stop commanding motion instead of holding the position");
+  }
+  path->add_flag("--mm", mm, "--tolerance in mm (the file stays in SI)");
   auto* cancel = app.add_subcommand("cancel", "cancel a goal or path: the planner stops commanding motion");
   cancel->add_option("--device", device, "device id");
 
@@ -238,8 +247,8 @@ int run(int argc, char** argv) {
     if (*goal || *path || *cancel) {
       msg::PositionGoal g;
       g.device_id(device);
-      g.tolerance(0);
-      g.hold_last(true);
+      g.tolerance(mm ? goal_tolerance * 1e-3 : goal_tolerance);
+      g.hold_last(!no_hold);
       if (*goal) {
         Vec3 p(gpos[0], gpos[1], gpos[2]);
         double sp = goal_speed;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "rotamag/dds/msg_convert.h"
+
 namespace rotamag::drive {
 
 SimCoilPort::SimCoilPort(dds::Writer<msg::CoilCommand>& writer) : writer_(writer) {
@@ -15,6 +17,7 @@ void SimCoilPort::write(const Vec3& currents, const Vec3& rates, bool enabled) {
     sample_.current_rate()[c] = rates[c];
   }
   sample_.enabled(enabled);
+  sample_.source_frame_stamp_ns(enabled ? source_frame_stamp_ns_ : 0);
   // best-effort stream: a refused sample is counted on health by the Writer; the next tick sends a fresh one
   writer_.write(sample_);
 }
@@ -24,11 +27,12 @@ void SimCoilPort::zero() { write(Vec3::Zero(), Vec3::Zero(), false); }
 FieldSetpoint fromMsg(const msg::RotatingFieldSetpoint& m) {
   FieldSetpoint sp;
   sp.device_id = m.device_id().to_string();
-  sp.axis = Vec3(m.axis().x(), m.axis().y(), m.axis().z());
+  sp.axis = dds::fromMsg(m.axis());
   sp.angular_velocity = m.angular_velocity();
   sp.magnitude = m.magnitude();
-  sp.phase_reference = Vec3(m.phase_reference().x(), m.phase_reference().y(), m.phase_reference().z());
+  sp.phase_reference = dds::fromMsg(m.phase_reference());
   sp.enable = m.enable();
+  sp.source_frame_stamp_ns = m.source_frame_stamp_ns();
   return sp;
 }
 
@@ -36,9 +40,7 @@ void toMsg(const DriveStatusData& s, msg::DriveStatus& out) {
   out.header().stamp_ns(dds::nowNs());
   out.header().frame_id("world");
   out.mode(static_cast<uint8_t>(s.mode));
-  out.axis().x(s.axis.x());
-  out.axis().y(s.axis.y());
-  out.axis().z(s.axis.z());
+  dds::toMsg(s.axis, out.axis());
   out.angular_velocity(s.angular_velocity);
   out.magnitude(s.magnitude);
   out.requested_magnitude(s.requested_magnitude);

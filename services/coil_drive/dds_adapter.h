@@ -24,10 +24,13 @@ class SimCoilPort : public CoilPort {
   void write(const Vec3& currents, const Vec3& rates, bool enabled) override;
   void zero() override;
   std::string name() const override { return std::string("sim:") + dds::topic::kCoilCommand; }
+  // Provenance of the setpoint in force, copied into every command (end-to-end latency, docs/performance.md).
+  void setSourceFrameStamp(int64_t stamp_ns) { source_frame_stamp_ns_ = stamp_ns; }
 
  private:
   dds::Writer<msg::CoilCommand>& writer_;
   msg::CoilCommand sample_;
+  int64_t source_frame_stamp_ns_ = 0;
 };
 
 FieldSetpoint fromMsg(const msg::RotatingFieldSetpoint& m);

@@ -88,6 +88,7 @@ int run(int argc, char** argv) {
     return 3;
   }
   DriveController drive(cfg, allocator, *port);
+  auto* sim_port = dynamic_cast<SimCoilPort*>(port.get());  // carries setpoint provenance into commands
 
   DriveInbox inbox;
   auto setpoint_reader = node.makeReader<msg::RotatingFieldSetpointPubSubType>(
@@ -144,6 +145,7 @@ int run(int argc, char** argv) {
         continue;
       }
       const SetpointResult r = drive.applySetpoint(it.setpoint, now);
+      if (r.accepted && sim_port) sim_port->setSourceFrameStamp(it.setpoint.enable ? it.setpoint.source_frame_stamp_ns : 0);
       if (!r.accepted) {
         node.count("rejected_setpoints");
         // Every rejection is counted; the error report is rate-limited so a bad publisher cannot flood health.

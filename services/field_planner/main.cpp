@@ -1,6 +1,8 @@
 // rotamag-field-planner: operator velocity commands -> seed ch.2 algorithm -> rotating-field setpoints.
 // DDS adapter around rotamag_planner (which holds the logic and is tested without DDS).
+#include <algorithm>
 #include <chrono>
+#include <condition_variable>
 #include <map>
 #include <mutex>
 #include <string>
@@ -50,7 +52,10 @@ int run(int argc, char** argv) {
       bool has_pose = false;
       Vec3 position = Vec3::Zero();
       std::chrono::steady_clock::time_point pose_time{};
+      int64_t frame_stamp_ns = 0;   // of the latest pose: carried into setpoints (end-to-end latency)
       bool position_mode = false;
+      bool hold_last = true;        // of the current goal: false = stop commanding motion once arrived
+      std::chrono::steady_clock::time_point last_step{};  // of this device's planner (dt of the next step)
     };
     std::map<std::string, Tracking> tracking;
     for (const auto& d : config.devices) {
@@ -60,6 +65,10 @@ int run(int argc, char** argv) {
                    d.device_id, d.mobility.d11, d.mobility.d22, d.mobility.e11, d.weight, d.step_out_frequency);
     }
     bool send_disable = false;
+    // closed_loop.step_on_pose: a pose for a device in position mode wakes the loop for a control step at
+    // once, so the setpoint reflects the newest frame without waiting up to 1/rate_hz (end-to-end latency).
+    std::condition_variable wake;
+    bool pose_pending = false;
 
     auto setpoint_writer = node.makeWriter<msg::RotatingFieldSetpointPubSubType>(dds::topic::kFieldSetpoint, "setpoint");
     auto status_writer = node.makeWriter<msg::PlannerStatusPubSubType>(dds::topic::kPlannerStatus, "stream");
@@ -97,7 +106,12 @@ int run(int argc, char** argv) {
           it->second.has_pose = true;
           it->second.position = pos;
           it->second.pose_time = std::chrono::steady_clock::now();
+          it->second.frame_stamp_ns = p.frame_stamp_ns();
           node.count("poses");
+          if (config.step_on_pose && it->second.position_mode && it->first == config.active_device) {
+            pose_pending = true;
+            wake.notify_one();
+          }
         });
     auto goal_reader = node.makeReader<msg::PositionGoalPubSubType>(
         dds::topic::kPositionGoal, "command", [&](const msg::PositionGoal& g, const auto&) {
@@ -128,9 +142,10 @@ int run(int argc, char** argv) {
           std::vector<PathWaypoint> wps;
           for (const auto& w : g.waypoints()) wps.push_back({fromMsg(w.position()), w.speed()});
           try {
-            tr.follower.setPath(wps, tr.position);
+            tr.follower.setPath(wps, tr.position, g.tolerance());
             vp.setRequestedVelocity(Vec3::Zero());
             tr.position_mode = true;
+            tr.hold_last = g.hold_last();
             node.count("goals");
           } catch (const std::exception& e) {
             node.count("rejected_commands");
@@ -152,17 +167,23 @@ int run(int argc, char** argv) {
 
     node.setState(dds::HealthState::kOk);
     const auto period = std::chrono::nanoseconds(static_cast<int64_t>(1e9 / config.rate_hz));
-    auto last = std::chrono::steady_clock::now();
+    const auto start = std::chrono::steady_clock::now();
+    for (auto& [id, t] : tracking) t.last_step = start;
+    auto next_tick = start + period;
     while (!dds::shutdown::requested()) {
-      dds::shutdown::waitFor(period);
+      std::unique_lock<std::mutex> lock(mutex);
+      wake.wait_until(lock, next_tick, [&] { return pose_pending || dds::shutdown::requested(); });
+      pose_pending = false;
       const auto now = std::chrono::steady_clock::now();
-      const double dt = std::chrono::duration<double>(now - last).count();
-      last = now;
+      const bool tick = now >= next_tick;  // the periodic step (status, velocity mode, timeouts)
+      if (tick) next_tick = std::max(next_tick + period, now + period / 4);
 
-      std::lock_guard<std::mutex> lock(mutex);
       for (auto& [id, planner] : planners) {
+        if (!tick && id != config.active_device) continue;  // a pose step serves the active device only
         const bool was_active = planner.output().active;
         Tracking& tr = tracking.at(id);
+        const double dt = std::chrono::duration<double>(now - tr.last_step).count();
+        tr.last_step = now;
         Vec3 position_error = Vec3::Zero();
         if (tr.position_mode) {
           const double age = std::chrono::duration<double>(now - tr.pose_time).count();
@@ -178,8 +199,18 @@ int run(int argc, char** argv) {
           } else {
             try {
               const PathFollowerOutput& f = tr.follower.step(tr.position, dt);
-              planner.setRequestedVelocity(f.velocity);
               position_error = f.error;
+              if (f.arrived && !tr.hold_last) {
+                // Goal reached and not to be held: stop commanding motion (the drive goes to zero).
+                tr.position_mode = false;
+                tr.follower.clear();
+                planner.stop();
+                send_disable = true;
+                node.count("goals_reached");
+                spdlog::info("field-planner: '{}' reached its goal; not holding (hold_last = false)", id);
+              } else {
+                planner.setRequestedVelocity(f.velocity);
+              }
             } catch (const std::exception& e) {
               node.reportError(std::string("closed loop: ") + e.what());
               tr.position_mode = false;
@@ -197,7 +228,8 @@ int run(int argc, char** argv) {
           planner.stop();
           continue;
         }
-        if (was_active || out.active) {
+        // Status at the planner rate while active, and at once when activity changes (a pose step may stop).
+        if ((tick && (was_active || out.active)) || was_active != out.active) {
           msg::PlannerStatus st;
           st.device_id(id);
           st.mode(out.active ? (tr.position_mode ? 2 : 1) : 3);
@@ -219,6 +251,7 @@ int run(int argc, char** argv) {
           sp.magnitude(planner.calibration().field_magnitude);
           sp.phase_reference(toMsg(Vec3::Zero()));
           sp.enable(true);
+          sp.source_frame_stamp_ns(tr.position_mode ? tr.frame_stamp_ns : 0);
           setpoint_writer->write(sp);
           if (out.step_out_limited) node.count("step_out_limited_ticks");
         } else if (send_disable) {

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "camera_publisher.h"
+#include "rotamag/dds/msg_convert.h"
 #include "rotamag/msg/coilPubSubTypes.h"
 #include "rotamag/msg/devicePubSubTypes.h"
 
@@ -58,11 +59,7 @@ bool requestShortSlice(uint64_t slice_ns) {
   return syscall(SYS_sched_setattr, 0, &a, 0) == 0;
 }
 
-void toMsg(const Vec3& v, msg::Vector3& out) {
-  out.x(v.x());
-  out.y(v.y());
-  out.z(v.z());
-}
+using dds::toMsg;
 
 }  // namespace
 

@@ -13,3 +13,13 @@ foreach(src ${bench_sources})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE ${ROTAMAG_BENCH_LIBS})
 endforeach()
+
+# The end-to-end latency bench runs the whole stack as processes (the integration tests' BenchStack).
+if(TARGET bench_e2e_latency)
+  if(TARGET rotamag_test_support AND TARGET rotamag-localization)
+    target_link_libraries(bench_e2e_latency PRIVATE rotamag_test_support nlohmann_json::nlohmann_json)
+    add_dependencies(bench_e2e_latency rotamag-plant-sim rotamag-coil-drive rotamag-field-planner rotamag-localization)
+  else()
+    set_target_properties(bench_e2e_latency PROPERTIES EXCLUDE_FROM_ALL TRUE)
+  endif()
+endif()

@@ -179,6 +179,16 @@ TEST(ClosedLoop, LocalizationLostStopsMotion) {
   std::this_thread::sleep_for(2s);
   sendPathAccepted(s, {{positionNow(s), 0.0}});
   std::this_thread::sleep_for(3s);
+  // Provenance for the end-to-end latency: in closed loop every coil command names the camera frame behind
+  // the setpoint in force, a frame the localization published a pose for, taken moments ago.
+  const auto cmd = s.latestCommand();
+  const auto pose = s.latestPose();
+  ASSERT_TRUE(cmd && pose);
+  EXPECT_GT(cmd->source_frame_stamp_ns(), 0);
+  const double age = (cmd->header().stamp_ns() - cmd->source_frame_stamp_ns()) * 1e-9;
+  EXPECT_GT(age, 0.0);
+  EXPECT_LT(age, 1.0) << "the setpoint in force reflects a frame older than 1 s";
+  EXPECT_LT(std::abs(pose->frame_stamp_ns() - cmd->source_frame_stamp_ns()) * 1e-9, 1.0);
   auto c = s.latestCoils();
   ASSERT_TRUE(c.has_value());
   ASSERT_GT(std::abs(c->current()[0]) + std::abs(c->current()[1]) + std::abs(c->current()[2]), 0.5) << s.logs();
@@ -202,4 +212,46 @@ TEST(ClosedLoop, LocalizationLostStopsMotion) {
   std::this_thread::sleep_for(1500ms);
   c = s.latestCoils();
   EXPECT_TRUE(c && std::abs(c->current()[0]) < 0.02 && std::abs(c->current()[2]) < 0.02);
+}
+
+// PositionGoal.tolerance and hold_last = false: once the swimmer is within the goal's tolerance of the goal,
+// the planner stops commanding motion (the drive ramps the coils to zero) instead of holding.
+TEST(ClosedLoop, GoalWithoutHoldStopsOnArrival) {
+  StackOptions o{"goal_without_hold"};
+  o.start_localization = true;
+  BenchStack s(o);
+  s.waitReady(30.0);
+  s.sendVelocity(Vec3::Zero());
+  std::this_thread::sleep_for(2s);
+  const Vec3 start = positionNow(s);
+  const Vec3 goal = start + Vec3(0.4e-3, 0, 0);
+  const double tolerance = 60e-6;
+  s.sendPath({{goal, 0.2e-3}}, tolerance, false);
+  bool moving = false, stopped = false;
+  double distance_at_stop = 1;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < 40s && !stopped) {
+    const auto st = s.latestPlanner();
+    moving = moving || (st && st->mode() == 2);
+    if (moving && st && st->mode() == 3) {
+      stopped = true;
+      distance_at_stop = (positionNow(s) - goal).norm();
+    }
+    std::this_thread::sleep_for(20ms);
+  }
+  std::printf("goal without hold: stopped %.2f s after the goal, %.1f um from it (tolerance %.0f um), travelled %.1f um\n",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), distance_at_stop * 1e6,
+              tolerance * 1e6, (positionNow(s) - start).norm() * 1e6);
+  ASSERT_TRUE(moving) << "planner never took the goal\n" << s.logs();
+  ASSERT_TRUE(stopped) << "planner did not stop at the goal\n" << s.logs();
+  // Judged on ground truth: localization error (RMS ~30 um) adds to the tolerance.
+  EXPECT_LT(distance_at_stop, tolerance + 60e-6);
+  bool zero = false;
+  const auto t1 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t1 < 8s && !zero) {
+    const auto c = s.latestCoils();
+    zero = c && std::abs(c->current()[0]) < 0.02 && std::abs(c->current()[1]) < 0.02 && std::abs(c->current()[2]) < 0.02;
+    std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_TRUE(zero) << "coils not at zero after the goal was reached without hold\n" << s.logs();
 }

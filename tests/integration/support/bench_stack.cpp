@@ -12,6 +12,7 @@
 #include "model_calibration.h"
 #include "rotamag/dds/msg_convert.h"
 #include "rotamag/planner/device_calibration.h"
+#include "rotamag/util/velocity_fit.h"
 
 namespace rotamag::testing {
 namespace fs = std::filesystem;
@@ -43,6 +44,15 @@ BenchStack::BenchStack(StackOptions options) : opt_(std::move(options)) {
   for (auto d : plant["devices"]) d["file"] = absoluteFrom(config_dir, d["file"].as<std::string>());
   if (opt_.start_localization && plant["cameras"]) {
     plant["cameras"] = absoluteFrom(config_dir, plant["cameras"].as<std::string>());
+    if (opt_.camera_frame_rate > 0) {  // a copy of the rig at another frame rate (exposures kept)
+      const std::string rig_path = plant["cameras"].as<std::string>();
+      const fs::path rig_dir = fs::path(rig_path).parent_path();
+      YAML::Node rig = YAML::LoadFile(rig_path);
+      rig["frame_rate"] = opt_.camera_frame_rate;
+      for (auto c : rig["cameras"]) c["calibration"] = absoluteFrom(rig_dir, c["calibration"].as<std::string>());
+      plant["cameras"] = scratch_ + "/cameras.yaml";
+      writeYaml(rig, plant["cameras"].as<std::string>());
+    }
   } else {
     plant.remove("cameras");  // no rendering when nothing looks
   }
@@ -112,6 +122,7 @@ BenchStack::BenchStack(StackOptions options) : opt_(std::move(options)) {
           samples_.push_back({s.sim_time(), Vec3(s.position().x(), s.position().y(), s.position().z()), s.header().stamp_ns()});
       });
   coils_ = node_->makeReader<msg::CoilStatePubSubType>(dds::topic::kCoilState, "stream");
+  commands_ = node_->makeReader<msg::CoilCommandPubSubType>(dds::topic::kCoilCommand, "stream");
   goal_ = node_->makeWriter<msg::PositionGoalPubSubType>(dds::topic::kPositionGoal, "command");
   pose_ = node_->makeReader<msg::DevicePosePubSubType>(
       dds::topic::kDevicePose, "stream", [this](const msg::DevicePose& m, const auto&) {
@@ -147,10 +158,11 @@ void BenchStack::waitReady(double timeout_s) {
   if (localization_ && !pose_->waitForSample(ms)) throw std::runtime_error("no localized pose within timeout\n" + logs());
 }
 
-void BenchStack::sendPath(const std::vector<std::pair<Vec3, double>>& waypoints) {
+void BenchStack::sendPath(const std::vector<std::pair<Vec3, double>>& waypoints, double tolerance, bool hold_last) {
   msg::PositionGoal g;
   g.device_id("swimmer1");
-  g.hold_last(true);
+  g.tolerance(tolerance);
+  g.hold_last(hold_last);
   for (const auto& [p, speed] : waypoints) {
     msg::Waypoint w;
     w.position(toMsg(p));
@@ -206,6 +218,7 @@ std::pair<std::vector<TimedPosition>, std::vector<TimedPosition>> BenchStack::re
 std::optional<msg::DeviceState> BenchStack::latestTruth() const { return truth_->latest(); }
 std::optional<msg::CoilState> BenchStack::latestCoils() const { return coils_->latest(); }
 std::optional<msg::DriveStatus> BenchStack::latestDrive() const { return drive_status_->latest(); }
+std::optional<msg::CoilCommand> BenchStack::latestCommand() const { return commands_->latest(); }
 
 std::vector<msg::Health> BenchStack::healthOf(const std::string& service) const {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -223,22 +236,10 @@ std::string BenchStack::logs() const {
 }
 
 Vec3 fitVelocity(const std::vector<TimedPosition>& samples) {
-  if (samples.size() < 3) throw std::runtime_error("fitVelocity: too few samples");
-  double tm = 0;
-  Vec3 pm = Vec3::Zero();
-  for (const auto& s : samples) {
-    tm += s.t;
-    pm += s.p;
-  }
-  tm /= samples.size();
-  pm /= samples.size();
-  double stt = 0;
-  Vec3 stp = Vec3::Zero();
-  for (const auto& s : samples) {
-    stt += (s.t - tm) * (s.t - tm);
-    stp += (s.t - tm) * (s.p - pm);
-  }
-  return stp / stt;
+  const auto v = leastSquaresVelocity(samples.begin(), samples.end(), [](const TimedPosition& s) { return s.t; },
+                                      [](const TimedPosition& s) { return s.p; });
+  if (!v) throw std::runtime_error("fitVelocity: too few samples");
+  return *v;
 }
 
 double angleBetweenDeg(const Vec3& a, const Vec3& b) {

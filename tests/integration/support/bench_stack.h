@@ -24,6 +24,7 @@ struct StackOptions {
   double drive_watchdog_timeout = 0.5;   // [s]
   double field_magnitude = 0.008;        // [T] the planner's rotating-field magnitude
   bool start_localization = false;       // plant cameras + rotamag-localization (closed loop)
+  double camera_frame_rate = 0;          // [frames/s]; 0 = the shipped rig's (deploy/config/cameras.yaml)
 };
 
 struct TimedPosition {
@@ -48,8 +49,9 @@ class BenchStack {
   void waitReady(double timeout_s = 20.0);
 
   void sendVelocity(const Vec3& v, const std::string& device = "swimmer1");
-  // Closed loop: a waypoint path (position, speed) for swimmer1; empty = cancel.
-  void sendPath(const std::vector<std::pair<Vec3, double>>& waypoints);
+  // Closed loop: a waypoint path (position, speed) for swimmer1; empty = cancel. PositionGoal.tolerance [m]
+  // (0 = the planner's) and hold_last.
+  void sendPath(const std::vector<std::pair<Vec3, double>>& waypoints, double tolerance = 0, bool hold_last = true);
   ServiceProcess* localization() { return localization_.get(); }
   std::optional<msg::DevicePose> latestPose() const;
   std::optional<msg::PlannerStatus> latestPlanner() const;
@@ -62,6 +64,7 @@ class BenchStack {
   std::optional<msg::DeviceState> latestTruth() const;
   std::optional<msg::CoilState> latestCoils() const;
   std::optional<msg::DriveStatus> latestDrive() const;
+  std::optional<msg::CoilCommand> latestCommand() const;
   std::vector<msg::Health> healthOf(const std::string& service) const;
 
   std::string logs() const;   // tails of every service log, for failure messages
@@ -79,6 +82,7 @@ class BenchStack {
   std::unique_ptr<dds::Writer<msg::RotatingFieldSetpoint>> setpoint_;
   std::unique_ptr<dds::Reader<msg::DeviceState>> truth_;
   std::unique_ptr<dds::Reader<msg::CoilState>> coils_;
+  std::unique_ptr<dds::Reader<msg::CoilCommand>> commands_;
   std::unique_ptr<dds::Reader<msg::DriveStatus>> drive_status_;
   std::unique_ptr<dds::Reader<msg::Health>> health_;
   mutable std::mutex mutex_;

@@ -111,5 +111,27 @@ TEST(PathFollower, BadInputRejectedWithoutChange) {
   EXPECT_THROW(f.setPath({{Vec3(NAN, 0, 0), 0}}, Vec3::Zero()), std::invalid_argument);
   EXPECT_THROW(f.setPath({{Vec3(1e-3, 0, 0), 1.0}}, Vec3::Zero()), std::invalid_argument);
   EXPECT_THROW(f.setPath({}, Vec3::Zero()), std::invalid_argument);
+  EXPECT_THROW(f.setPath({{Vec3(1e-3, 0, 0), 0}}, Vec3::Zero(), -1e-6), std::invalid_argument);
+  EXPECT_THROW(f.setPath({{Vec3(1e-3, 0, 0), 0}}, Vec3::Zero(), NAN), std::invalid_argument);
   EXPECT_FALSE(f.active());
+}
+
+// PositionGoal.tolerance: "arrived" is judged against the goal's own tolerance (0 = the configured one),
+// by the device's distance to the last waypoint once the reference has got there.
+TEST(PathFollower, ArrivalUsesThePathTolerance) {
+  PathFollowerConfig cfg;  // tolerance 30 um
+  const Vec3 goal(0.5e-3, 0, 0);
+  auto arrivedAt = [&](double tolerance, const Vec3& device) {
+    PathFollower f(cfg);
+    f.setPath({{goal, 0}}, Vec3::Zero(), tolerance);
+    bool arrived = false;
+    for (int k = 0; k < 3000 && !f.output().reference_at_end; ++k) arrived = f.step(device, 0.05).arrived;
+    EXPECT_TRUE(f.output().reference_at_end);
+    return f.step(device, 0.05).arrived || arrived;
+  };
+  const Vec3 off40(0.5e-3 + 40e-6, 0, 0), off20(0.5e-3, 20e-6, 0);
+  EXPECT_TRUE(arrivedAt(0, off20));      // configured 30 um
+  EXPECT_FALSE(arrivedAt(0, off40));
+  EXPECT_TRUE(arrivedAt(50e-6, off40));  // goal's own 50 um
+  EXPECT_FALSE(arrivedAt(10e-6, off20)); // goal's own 10 um
 }

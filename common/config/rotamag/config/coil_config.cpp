@@ -1,6 +1,7 @@
 // deploy/config/coils.yaml -> CoilConfig (seed ch.2 sec.4.1, Table 1), validated on load.
 // Every error names the file, the line, the key path and the reason, and is thrown as ConfigError.
 #include "rotamag/config/coil_config.h"
+#include "rotamag/config/yaml_reader.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -14,65 +15,7 @@
 namespace rotamag {
 namespace {
 
-class Reader {
- public:
-  explicit Reader(std::string path) : path_(std::move(path)) {}
-
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& key, const std::string& why) const {
-    std::ostringstream os;
-    os << path_;
-    if (at.IsDefined() && at.Mark().line >= 0) os << ':' << at.Mark().line + 1;
-    os << ": " << key << ": " << why;
-    throw ConfigError(os.str());
-  }
-
-  void onlyKeys(const YAML::Node& map, const std::string& ctx, std::initializer_list<const char*> allowed) const {
-    for (auto it = map.begin(); it != map.end(); ++it) {
-      const std::string k = it->first.as<std::string>();
-      bool ok = false;
-      for (const char* a : allowed) ok = ok || k == a;
-      if (!ok) fail(it->first, ctx.empty() ? k : ctx + "." + k, "unknown key");
-    }
-  }
-
-  YAML::Node require(const YAML::Node& map, const std::string& ctx, const char* key) const {
-    const YAML::Node n = map[key];
-    if (!n.IsDefined() || n.IsNull()) fail(map, join(ctx, key), "missing required key");
-    return n;
-  }
-
-  double number(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail(n, key, "must be a number");
-    double v = 0;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(n, key, "must be a number (got '" + n.Scalar() + "')");
-    }
-    if (!std::isfinite(v)) fail(n, key, "must be finite (got '" + n.Scalar() + "')");
-    return v;
-  }
-
-  double positive(const YAML::Node& map, const std::string& ctx, const char* key) const {
-    const std::string k = join(ctx, key);
-    const YAML::Node n = require(map, ctx, key);
-    const double v = number(n, k);
-    if (!(v > 0.0)) fail(n, k, "must be > 0 (got " + n.Scalar() + ")");
-    return v;
-  }
-
-  Vec3 vec3(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsSequence() || n.size() != 3) fail(n, key, "must be a list of 3 numbers");
-    Vec3 v;
-    for (int i = 0; i < 3; ++i) v[i] = number(n[i], key + "[" + std::to_string(i) + "]");
-    return v;
-  }
-
-  static std::string join(const std::string& ctx, const char* key) { return ctx.empty() ? key : ctx + "." + key; }
-
- private:
-  std::string path_;
-};
+using Reader = YamlReader;
 
 HelmholtzPair readPair(const Reader& r, const YAML::Node& n, int index) {
   const std::string ctx = "pairs[" + std::to_string(index) + "]";

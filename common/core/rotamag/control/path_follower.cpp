@@ -16,9 +16,12 @@ void PathFollowerConfig::validate() const {
 
 PathFollower::PathFollower(PathFollowerConfig config) : cfg_(config) { cfg_.validate(); }
 
-void PathFollower::setPath(const std::vector<PathWaypoint>& waypoints, const Vec3& start) {
+void PathFollower::setPath(const std::vector<PathWaypoint>& waypoints, const Vec3& start, double tolerance) {
   if (waypoints.empty()) throw std::invalid_argument("path has no waypoints");
   if (!start.allFinite()) throw std::invalid_argument("start position is not finite");
+  if (!std::isfinite(tolerance) || tolerance < 0)
+    throw std::invalid_argument("path tolerance must be finite and >= 0 (0 = the configured " +
+                                std::to_string(cfg_.tolerance * 1e6) + " um)");
   for (size_t i = 0; i < waypoints.size(); ++i) {
     const auto& w = waypoints[i];
     if (!w.position.allFinite() || !std::isfinite(w.speed) || w.speed < 0)
@@ -31,6 +34,7 @@ void PathFollower::setPath(const std::vector<PathWaypoint>& waypoints, const Vec
   path_.push_back({start, 0.0});
   path_.insert(path_.end(), waypoints.begin(), waypoints.end());
   segment_ = 1;
+  tolerance_ = tolerance > 0 ? tolerance : cfg_.tolerance;
   // A new path starting while the old one moved keeps the reference's velocity (no jump); the integral
   // holds the learned model error (e.g. a wrong viscosity), which a new path does not change.
   if (!active_) {
@@ -128,7 +132,7 @@ const PathFollowerOutput& PathFollower::step(const Vec3& measured, double dt) {
   out_.feedforward = ref_velocity_;
   out_.segment = std::min(segment_, path_.size() - 1);
   out_.reference_at_end = at_end;
-  out_.arrived = at_end && e.norm() <= cfg_.tolerance;
+  out_.arrived = at_end && (path_.back().position - measured).norm() <= tolerance_;
   return out_;
 }
 

@@ -47,9 +47,11 @@ class PathFollower {
  public:
   explicit PathFollower(PathFollowerConfig config = {});
 
-  // Starts a path from the device's current position. Throws std::invalid_argument on a non-finite
-  // waypoint or speed, or a speed above max_speed; nothing changes then.
-  void setPath(const std::vector<PathWaypoint>& waypoints, const Vec3& start);
+  // Starts a path from the device's current position. `tolerance` [m]: the last waypoint counts as reached
+  // (output().arrived) when the device is this close to it; 0 = the configured tolerance. Throws
+  // std::invalid_argument on a non-finite waypoint or speed, a speed above max_speed, or a negative or
+  // non-finite tolerance; nothing changes then.
+  void setPath(const std::vector<PathWaypoint>& waypoints, const Vec3& start, double tolerance = 0);
   void clear();
   bool active() const { return active_; }
 
@@ -62,6 +64,7 @@ class PathFollower {
   PathFollowerConfig cfg_;
   std::vector<PathWaypoint> path_;   // path_[0] = start
   bool active_ = false;
+  double tolerance_ = 0;             // of the current path [m]
   size_t segment_ = 1;               // reference travels from path_[segment_-1] to path_[segment_]
   Vec3 ref_ = Vec3::Zero();          // virtual reference position [m]
   Vec3 ref_velocity_ = Vec3::Zero(); // its velocity [m/s]

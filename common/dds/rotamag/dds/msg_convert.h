@@ -14,6 +14,13 @@ inline msg::Vector3 toMsg(const Vec3& v) {
   return m;
 }
 
+// In place, for samples kept and refilled by a publishing loop.
+inline void toMsg(const Vec3& v, msg::Vector3& out) {
+  out.x(v.x());
+  out.y(v.y());
+  out.z(v.z());
+}
+
 inline Vec3 fromMsg(const msg::Vector3& m) { return Vec3(m.x(), m.y(), m.z()); }
 
 }  // namespace rotamag::dds

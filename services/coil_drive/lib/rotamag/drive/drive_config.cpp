@@ -9,100 +9,12 @@
 #include <sstream>
 
 #include "rotamag/config/coil_config.h"
+#include "rotamag/config/yaml_reader.h"
 
 namespace rotamag::drive {
 namespace {
 
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& key, const std::string& why) const {
-    std::ostringstream os;
-    os << source_;
-    if (at.IsDefined() && at.Mark().line >= 0) os << ':' << at.Mark().line + 1;
-    os << ": " << key << ": " << why;
-    throw ConfigError(os.str());
-  }
-
-  void onlyKeys(const YAML::Node& map, const std::string& ctx, std::initializer_list<const char*> allowed) const {
-    for (auto it = map.begin(); it != map.end(); ++it) {
-      const std::string k = it->first.as<std::string>();
-      bool ok = false;
-      for (const char* a : allowed) ok = ok || k == a;
-      if (!ok) fail(it->first, ctx.empty() ? k : ctx + "." + k, "unknown key");
-    }
-  }
-
-  double number(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail(n, key, "must be a number");
-    double v = 0;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(n, key, "must be a number (got '" + n.Scalar() + "')");
-    }
-    if (!std::isfinite(v)) fail(n, key, "must be finite (got '" + n.Scalar() + "')");
-    return v;
-  }
-
-  int integer(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail(n, key, "must be an integer");
-    try {
-      return n.as<int>();
-    } catch (const YAML::Exception&) {
-      fail(n, key, "must be an integer (got '" + n.Scalar() + "')");
-    }
-  }
-
-  void optNumber(const YAML::Node& map, const std::string& ctx, const char* key, double& out) const {
-    const YAML::Node n = map[key];
-    if (n.IsDefined() && !n.IsNull()) out = number(n, join(ctx, key));
-  }
-
-  void optInt(const YAML::Node& map, const std::string& ctx, const char* key, int& out) const {
-    const YAML::Node n = map[key];
-    if (n.IsDefined() && !n.IsNull()) out = integer(n, join(ctx, key));
-  }
-
-  void optBool(const YAML::Node& map, const char* key, bool& out) const {
-    const YAML::Node n = map[key];
-    if (!n.IsDefined() || n.IsNull()) return;
-    try {
-      out = n.as<bool>();
-    } catch (const YAML::Exception&) {
-      fail(n, key, "must be true or false (got '" + (n.IsScalar() ? n.Scalar() : std::string("?")) + "')");
-    }
-  }
-
-  void optString(const YAML::Node& map, const std::string& ctx, const char* key, std::string& out) const {
-    const YAML::Node n = map[key];
-    if (!n.IsDefined() || n.IsNull()) return;
-    if (!n.IsScalar()) fail(n, join(ctx, key), "must be a string");
-    out = n.Scalar();
-  }
-
-  template <std::size_t N, class T>
-  void optList(const YAML::Node& map, const std::string& ctx, const char* key, std::array<T, N>& out) const {
-    const YAML::Node n = map[key];
-    if (!n.IsDefined() || n.IsNull()) return;
-    const std::string k = join(ctx, key);
-    if (!n.IsSequence() || n.size() != N) fail(n, k, "must be a list of " + std::to_string(N) + " numbers");
-    for (std::size_t i = 0; i < N; ++i) {
-      const std::string ki = k + "[" + std::to_string(i) + "]";
-      if constexpr (std::is_integral_v<T>) {
-        out[i] = integer(n[i], ki);
-      } else {
-        out[i] = number(n[i], ki);
-      }
-    }
-  }
-
-  static std::string join(const std::string& ctx, const char* key) { return ctx.empty() ? key : ctx + "." + key; }
-
- private:
-  std::string source_;
-};
+using Reader = YamlReader;
 
 void check(bool ok, const std::string& source, const std::string& key, const std::string& why) {
   if (!ok) throw ConfigError(source + ": " + key + ": " + why);
@@ -200,7 +112,7 @@ DriveConfig loadDriveConfig(const std::string& path) {
   r.optNumber(root, "", "max_omega", c.max_omega);
   r.optNumber(root, "", "max_field", c.max_field);
   r.optNumber(root, "", "allocation_margin", c.allocation_margin);
-  r.optBool(root, "start_enabled", c.start_enabled);
+  r.optBool(root, "", "start_enabled", c.start_enabled);
   const YAML::Node cm = root["comedi"];
   if (cm.IsDefined() && !cm.IsNull()) {
     if (!cm.IsMap()) r.fail(cm, "comedi", "must be a map");

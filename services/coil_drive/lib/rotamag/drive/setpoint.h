@@ -2,6 +2,7 @@
 // A rotating-field setpoint as the drive sees it (DDS-free mirror of idl/coil.idl RotatingFieldSetpoint) and
 // its validation. Limits are enforced here, in the drive, whatever the planner did (ARCHITECTURE: bad input
 // never reaches an amplifier).
+#include <cstdint>
 #include <string>
 #include "rotamag/util/types.h"
 
@@ -14,6 +15,7 @@ struct FieldSetpoint {
   double magnitude = 0;                // |B| [T]
   Vec3 phase_reference = Vec3::Zero(); // zero = keep the current phase
   bool enable = true;                  // false = ramp to zero and hold
+  int64_t source_frame_stamp_ns = 0;   // provenance only (closed loop: stamp of the camera frame behind it)
 };
 
 inline constexpr std::size_t kMaxDeviceIdLength = 32;  // idl: string<32>

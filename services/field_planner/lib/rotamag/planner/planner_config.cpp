@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "rotamag/config/coil_config.h"
+#include "rotamag/config/yaml_reader.h"
 
 namespace rotamag {
 
@@ -17,35 +18,48 @@ PlannerConfig loadPlannerConfig(const std::string& path) {
     throw ConfigError(path + ": cannot read planner config: " + e.what());
   }
   PlannerConfig c;
-  auto number = [&](const YAML::Node& n, const char* key, double fallback) {
-    if (!n || !n[key]) return fallback;
-    double v;
-    try {
-      v = n[key].as<double>();
-    } catch (const YAML::Exception&) {
-      throw ConfigError(path + ": key '" + key + "' is not a number");
-    }
-    if (!std::isfinite(v) || v <= 0) throw ConfigError(path + ": key '" + key + "' must be finite and > 0");
+  const YamlReader r(path);
+  if (root.IsNull()) throw ConfigError(path + ": empty file (needs at least 'devices')");
+  if (!root.IsMap()) r.fail(root, "(top level)", "must be a map of keys");
+  r.onlyKeys(root, "", {"rate_hz", "active_device", "devices", "limits", "closed_loop"});
+  // Every number here is a rate, a limit or a gain: finite and > 0.
+  auto number = [&](const YAML::Node& map, const char* ctx, const char* key, double fallback) {
+    if (!map.IsDefined() || map.IsNull() || !map[key].IsDefined() || map[key].IsNull()) return fallback;
+    const std::string k = YamlReader::join(ctx, key);
+    const double v = r.number(map[key], k);
+    if (!(v > 0)) r.fail(map[key], k, "must be > 0");
     return v;
   };
-  c.rate_hz = number(root, "rate_hz", c.rate_hz);
+  c.rate_hz = number(root, "", "rate_hz", c.rate_hz);
   const YAML::Node lim = root["limits"];
-  c.limits.max_speed = number(lim, "max_speed", c.limits.max_speed);
-  c.limits.max_acceleration = number(lim, "max_acceleration", c.limits.max_acceleration);
-  c.limits.step_out_margin = number(lim, "step_out_margin", c.limits.step_out_margin);
-  if (c.limits.step_out_margin > 1) throw ConfigError(path + ": limits.step_out_margin must be <= 1");
+  if (lim.IsDefined() && !lim.IsNull()) {
+    if (!lim.IsMap()) r.fail(lim, "limits", "must be a map");
+    r.onlyKeys(lim, "limits", {"max_speed", "max_acceleration", "step_out_margin"});
+  }
+  c.limits.max_speed = number(lim, "limits", "max_speed", c.limits.max_speed);
+  c.limits.max_acceleration = number(lim, "limits", "max_acceleration", c.limits.max_acceleration);
+  c.limits.step_out_margin = number(lim, "limits", "step_out_margin", c.limits.step_out_margin);
+  if (c.limits.step_out_margin > 1) r.fail(lim["step_out_margin"], "limits.step_out_margin", "must be <= 1");
 
   const YAML::Node cl = root["closed_loop"];
-  c.closed_loop.kp = number(cl, "kp", c.closed_loop.kp);
-  c.closed_loop.ki = number(cl, "ki", c.closed_loop.ki);
-  c.closed_loop.max_integral_velocity = number(cl, "max_integral_velocity", c.closed_loop.max_integral_velocity);
-  c.closed_loop.default_speed = number(cl, "default_speed", c.closed_loop.default_speed);
-  c.closed_loop.tolerance = number(cl, "tolerance", c.closed_loop.tolerance);
-  c.closed_loop.lateral_gain = number(cl, "lateral_gain", c.closed_loop.lateral_gain);
-  c.closed_loop.correction_time_constant = number(cl, "correction_time_constant", c.closed_loop.correction_time_constant);
+  if (cl.IsDefined() && !cl.IsNull()) {
+    if (!cl.IsMap()) r.fail(cl, "closed_loop", "must be a map");
+    r.onlyKeys(cl, "closed_loop",
+               {"kp", "ki", "max_integral_velocity", "default_speed", "tolerance", "lateral_gain",
+                "correction_time_constant", "localization_timeout", "step_on_pose"});
+    r.optBool(cl, "closed_loop", "step_on_pose", c.step_on_pose);
+  }
+  c.closed_loop.kp = number(cl, "closed_loop", "kp", c.closed_loop.kp);
+  c.closed_loop.ki = number(cl, "closed_loop", "ki", c.closed_loop.ki);
+  c.closed_loop.max_integral_velocity = number(cl, "closed_loop", "max_integral_velocity", c.closed_loop.max_integral_velocity);
+  c.closed_loop.default_speed = number(cl, "closed_loop", "default_speed", c.closed_loop.default_speed);
+  c.closed_loop.tolerance = number(cl, "closed_loop", "tolerance", c.closed_loop.tolerance);
+  c.closed_loop.lateral_gain = number(cl, "closed_loop", "lateral_gain", c.closed_loop.lateral_gain);
+  c.closed_loop.correction_time_constant =
+      number(cl, "closed_loop", "correction_time_constant", c.closed_loop.correction_time_constant);
   c.closed_loop.max_speed = 0.98 * c.limits.max_speed;  // stays strictly inside the planner's own check
   c.closed_loop.max_acceleration = c.limits.max_acceleration;
-  c.localization_timeout = number(cl, "localization_timeout", c.localization_timeout);
+  c.localization_timeout = number(cl, "closed_loop", "localization_timeout", c.localization_timeout);
   try {
     c.closed_loop.validate();
   } catch (const std::exception& e) {
