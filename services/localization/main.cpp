@@ -62,6 +62,8 @@ void publishCounters(rotamag::dds::Node& node, const LocalizerCounters& now, Loc
   delta("poses", now.poses, last.poses);
   delta("merged_measurements", now.merged_measurements, last.merged_measurements);
   delta("coasted_poses", now.coasted, last.coasted);
+  delta("border_blobs", now.border_blobs, last.border_blobs);
+  delta("partial_views", now.partial_views, last.partial_views);
   last = now;
 }
 

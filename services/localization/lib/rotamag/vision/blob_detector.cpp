@@ -107,6 +107,11 @@ void BlobDetector::detectInRoi(const cv::Mat& gray, const cv::Rect& roi) {
     Blob b;
     b.area = m00;
     b.bbox = box;
+    if (settings_.border_margin_px >= 0) {
+      const int m = static_cast<int>(std::floor(settings_.border_margin_px));
+      b.touches_border = box.x <= m || box.y <= m || box.x + box.width - 1 >= gray.cols - 1 - m ||
+                         box.y + box.height - 1 >= gray.rows - 1 - m;
+    }
     b.centroid = {m10 / m00, m01 / m00};
     // Central second moments -> principal axes.
     const double cxx = m20 / m00 - b.centroid.x * b.centroid.x;

@@ -19,6 +19,10 @@ struct SegmentationSettings {
   double min_area_px = 15.0;    // smaller clusters are noise or debris
   double max_area_px = 60000.0; // larger ones are not a device (e.g. a hand in front of the backlight)
   double merge_gap_px = 5.0;    // blobs nearer than this belong to one cluster (head-helix gap ~3 px)
+  // A cluster with a pixel this close to the image edge (rows/columns 0..m and size-1-m..size-1) may be cut by
+  // it: its centroid, extent and axis are then biased, so it is flagged (Blob::touches_border) and not
+  // measured. < 0 disables the check.
+  double border_margin_px = 2.0;
 };
 
 struct Blob {
@@ -29,6 +33,7 @@ struct Blob {
   double length_px = 0;              // extent along the axis
   double sign_confidence = 0;        // 0..1: how clearly the head end is visible
   cv::Rect bbox;
+  bool touches_border = false;       // within border_margin_px of the image edge: possibly cut off
   cv::Point2d centroid_n;            // undistorted normalised centroid
   cv::Point2d axis_point_n;          // undistorted normalised point 1 px along axis_dir from the centroid
 };

@@ -165,6 +165,21 @@ void Localizer::buildRois(int64_t) {
   }
 }
 
+// True if the track's predicted silhouette (its bounding sphere) is not wholly inside camera c's image, with
+// the border margin: that camera can no longer see all of the device.
+bool Localizer::leavesImage(int c, const Track& t) const {
+  const double m = settings_.segmentation.border_margin_px;
+  if (m < 0) return false;
+  const CameraModel& cam = cameras_[c];
+  const Eigen::Vector3d p = t.position();
+  const double depth = cam.toCamera(p).z();
+  if (depth <= 0) return true;
+  const DeviceGeometry& g = devices_[t.device >= 0 ? t.device : 0].geometry;
+  const double r = 0.5 * (cam.fx() + cam.fy()) * g.boundingRadius() / depth + m;
+  const cv::Point2d q = cam.project(p);
+  return q.x - r < 0 || q.y - r < 0 || q.x + r > cam.width - 1 || q.y + r > cam.height - 1;
+}
+
 void Localizer::associateTracks() {
   auto& tracks = tracker_.tracks();
   track_blob_.resize(tracks.size());
@@ -215,7 +230,17 @@ void Localizer::measureTracks() {
     bool merged = false;
     for (size_t c = 0; c < cameras_.size(); ++c) {
       const int j = track_blob_[k][c];
-      if (j < 0) continue;
+      if (j < 0) {
+        // No blob: if the device is (partly) outside this image, its coasting pose would be a guess.
+        if (camera_ok_[c] && t.confirmed && leavesImage(static_cast<int>(c), t)) t.partial_view = true;
+        continue;
+      }
+      if (detectors_[c].blobs()[j].touches_border) {
+        // Cut by the image border: its centroid, extent and axis are biased, so it is not measured.
+        t.partial_view = true;
+        ++counters_.border_blobs;
+        continue;
+      }
       if (blob_owner_count_[c][j] > 1) {
         merged = true;
         continue;
@@ -272,9 +297,9 @@ void Localizer::pairFreeBlobs() {
   const auto& blobs_b = detectors_[cb].blobs();
   DeviceEstimate e;
   for (size_t i = 0; i < blobs_a.size(); ++i) {
-    if (blob_used_[ca][i]) continue;
+    if (blob_used_[ca][i] || blobs_a[i].touches_border) continue;  // cut blobs start no track
     for (size_t j = 0; j < blobs_b.size(); ++j) {
-      if (blob_used_[cb][j]) continue;
+      if (blob_used_[cb][j] || blobs_b[j].touches_border) continue;
       const Observation o[2] = {{ca, &blobs_a[i]}, {cb, &blobs_b[j]}};
       if (estimator_.estimate(o, 2, model, nullptr, e) && e.rms_px <= settings_.max_reprojection_px)
         candidates_.push_back({e.rms_px, {static_cast<int>(i), static_cast<int>(j)}});
@@ -297,7 +322,7 @@ void Localizer::pairFreeBlobs() {
       double best_d = settings_.gate_px;
       for (size_t k = 0; k < blobs.size(); ++k) {
         const double d = std::hypot(blobs[k].centroid.x - pred.x, blobs[k].centroid.y - pred.y);
-        if (!blob_used_[c][k] && d < best_d) {
+        if (!blob_used_[c][k] && !blobs[k].touches_border && d < best_d) {
           best_d = d;
           best = static_cast<int>(k);
         }
@@ -319,6 +344,10 @@ void Localizer::writePoses(int64_t stamp_ns) {
   for (const auto& t : tracker_.tracks()) {
     if (!t.confirmed) continue;
     const bool measured = t.updated;
+    if (!measured && t.partial_view) {
+      ++counters_.partial_views;  // partly out of view: no pose rather than a wrong one
+      continue;
+    }
     if (!measured && !settings_.publish_coasting) continue;
     PoseEstimate p;
     p.track_id = t.id;

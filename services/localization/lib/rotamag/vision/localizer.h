@@ -4,7 +4,10 @@
 // position -> per-device stereo estimate of O_h and x_h (DeviceEstimator) -> Kalman tracker; leftover blobs
 // are paired across cameras by reprojection error (epipolar consistency) and start new tracks. A blob claimed
 // by two tracks (devices touching or occluding each other in that view) is not used for either, so the tracks
-// coast through merges and keep their IDs. Buffers persist between frames.
+// coast through merges and keep their IDs. A blob cut by the image border (SegmentationSettings::
+// border_margin_px) is never measured: its centroid and extent are biased. A track that is not measured in
+// 3-D this frame because a view of it is cut, or because it left a camera's image, publishes no pose (not even
+// a coasting one) until enough whole views remain; it keeps its ID meanwhile. Buffers persist between frames.
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -63,6 +66,8 @@ struct LocalizerCounters {
   uint64_t missing_frames = 0;
   uint64_t poses = 0;
   uint64_t merged_measurements = 0;    // track/camera pairs skipped because the blob was shared
+  uint64_t border_blobs = 0;           // track/camera pairs skipped because the blob touched the image border
+  uint64_t partial_views = 0;          // poses not published: too few whole views (device partly out of view)
   uint64_t coasted = 0;
   uint64_t full_frame_searches = 0;
 };
@@ -91,6 +96,7 @@ class Localizer {
 
  private:
   const CentroidModel& modelFor(const Track& t) const;
+  bool leavesImage(int camera, const Track& t) const;
   void buildRois(int64_t stamp_ns);
   void associateTracks();
   void measureTracks();

@@ -41,6 +41,7 @@ void Tracker::predict(int64_t stamp_ns) {
   for (auto& t : tracks_) {
     t.updated = false;
     t.partially_updated = false;
+    t.partial_view = false;
     const double dt = std::max(0.0, (stamp_ns - t.last_predict_ns) * 1e-9);
     t.last_predict_ns = stamp_ns;
     if (dt <= 0) continue;

@@ -42,6 +42,7 @@ struct Track {
   bool axis_valid = false;
   bool updated = false;                  // measured (3-D) in the current frame
   bool partially_updated = false;        // only a single-camera update in the current frame
+  bool partial_view = false;             // a camera saw it cut by (or beyond) its image border this frame
   DeviceEstimate last;                   // the measurement of the current frame when updated
   cv::KalmanFilter kf;
 
