@@ -35,7 +35,17 @@ if(TARGET rotamag-localization)
   add_executable(integration_closed_loop closed_loop_test.cpp)
   target_link_libraries(integration_closed_loop PRIVATE rotamag_test_support GTest::gtest_main)
   add_dependencies(integration_closed_loop rotamag-plant-sim rotamag-coil-drive rotamag-field-planner rotamag-localization)
-  foreach(t ClosedLoop.LocalizationMatchesGroundTruth ClosedLoop.ViscosityFifteenPercentHigh ClosedLoop.ViscosityFifteenPercentLow ClosedLoop.LocalizationLostStopsMotion)
+  foreach(t ClosedLoop.LocalizationMatchesGroundTruth ClosedLoop.ViscosityFifteenPercentHigh ClosedLoop.ViscosityFifteenPercentLow ClosedLoop.LocalizationLostStopsMotion
+            ClosedLoop.GoalWithoutHoldStopsOnArrival)
     rotamag_integration_test(integration_closed_loop ${t})
   endforeach()
 endif()
+
+# Process hygiene of the test support: data-sharing files of SIGKILLed services, services dying with the test.
+add_executable(integration_process_hygiene process_hygiene_test.cpp)
+target_link_libraries(integration_process_hygiene PRIVATE rotamag_test_support GTest::gtest_main)
+add_dependencies(integration_process_hygiene rotamag-plant-sim rotamag-coil-drive)
+foreach(t ProcessHygiene.OnlyUnusedFilesOfTheKilledProcessAreRemoved ProcessHygiene.KilledServiceDataSharingFilesRemoved
+          ProcessHygiene.ServiceDiesWithKilledTestProcess)
+  rotamag_integration_test(integration_process_hygiene ${t})
+endforeach()

@@ -1,9 +1,16 @@
 #pragma once
 // Test support: start a service executable as a child process (own process group, log to a file), and stop
 // it by its PID (SIGTERM, then SIGKILL after a grace period). Never by name.
+//
+// A SIGKILLed Fast DDS process leaves its data-sharing segments (/dev/shm/fast_datasharing_<guid>) behind;
+// `fastdds shm clean` does not remove those. Whenever this class SIGKILLs a service it removes them itself
+// (datasharing:: below): only files the killed process had mapped *and* created (its PID is in their GUID
+// prefix), and only once no live process maps or holds them open. Files still in use are retried after each
+// later stop() and at program exit.
 #include <sys/types.h>
 
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -20,17 +27,49 @@ class ServiceProcess {
   pid_t pid() const { return pid_; }
   bool running();                       // reaps if it exited
   int stop(double grace_s = 5.0);       // SIGTERM, wait, SIGKILL; returns exit status (or -signal)
-  void kill9();                         // SIGKILL now (crash simulation), reaped
+  void kill9();                         // SIGKILL now (crash simulation), reaped, its data-sharing files removed
   const std::string& logPath() const { return log_path_; }
   std::string logTail(size_t bytes = 4000) const;
 
  private:
+  void killAndReap(pid_t target);       // SIGKILL to `target` (PID or -group), reap, clean data-sharing files
+
   std::string name_;
   std::string log_path_;
   pid_t pid_ = -1;
   int status_ = 0;
   bool reaped_ = false;
 };
+
+// Cleanup of Fast DDS data-sharing segments of killed processes. Fast DDS 2.9 names them
+// /dev/shm/fast_datasharing_<GUID prefix, 12 bytes "01.0f.hh.hh.PP.PP.rr.rr.ii.ii.ii.ii">_<entity id>, one per
+// data-sharing writer (its payload pool) and reader (its notification segment). Prefix bytes 4-5 are the low
+// 16 bits of the creator's PID, least significant byte first; bytes 6-7 are random (rtps/common/GuidUtils.hpp).
+namespace datasharing {
+
+// True if `path` is /dev/shm/fast_datasharing_* and its GUID prefix carries `pid` (low 16 bits, LE).
+bool namedForPid(const std::string& path, pid_t pid);
+// The data-sharing files `pid` maps now that it created itself. Read *before* killing it.
+std::set<std::string> ownMappedFiles(pid_t pid);
+// Every /dev/shm/fast_datasharing_* file some live process maps or holds open now (a "(deleted)" mapping
+// counts under its name). `complete` is false when some process's /proc entries could not be read.
+std::set<std::string> filesInUse(bool* complete = nullptr);
+// Whether any process at all has `path` open or mapped, by trying a write lease (fcntl F_SETLEASE F_WRLCK, which
+// the kernel grants only when no other open file description of it exists; works for processes whose /proc
+// entries we cannot read). kUnknown: no lease possible (not our file, leases disabled). With unlink_if_unused the
+// file is unlinked while the lease is held.
+enum class LeaseResult { kUnused, kInUse, kGone, kUnknown };
+LeaseResult leaseCheck(const std::string& path, bool unlink_if_unused = false);
+// Unlinks each candidate that exists and that no live process maps or has open: none in the /proc scan *and*
+// the lease granted (without a lease, only if the /proc scan was complete). Keeps the others; drops candidates
+// that are gone. Returns the files it unlinked.
+std::vector<std::string> unlinkUnused(std::set<std::string>& candidates);
+// Process-wide list of candidates still in use after a kill; sweepDeferred() retries them (after every
+// ServiceProcess::stop(), and at exit). Returns how many are still pending.
+void defer(const std::set<std::string>& candidates);
+size_t sweepDeferred();
+
+}  // namespace datasharing
 
 // The binaries folder (build/bin) and source folder, from compile definitions.
 std::string binDir();

@@ -5,6 +5,7 @@
 #include <poll.h>
 #include <signal.h>
 #include <sys/eventfd.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -23,7 +24,12 @@ void closeFd(int& fd) {
 }
 
 // Only async-signal-safe calls between fork and exec (the launcher has threads: DDS, readers).
-[[noreturn]] void execChild(char* const* argv, char* const* envp, int out_w, int err_w, int errpipe_w) {
+[[noreturn]] void execChild(char* const* argv, char* const* envp, int out_w, int err_w, int errpipe_w, pid_t parent) {
+  // Die with the launcher: if it crashes or is SIGKILLed (no stopAll), the kernel sends SIGTERM, which every
+  // service handles as a clean shutdown. The signal comes when the forking *thread* exits, so children are
+  // spawned from the launcher's main thread. A parent that died before prctl is caught by the getppid check.
+  ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (::getppid() != parent) ::_exit(127);
   ::setpgid(0, 0);  // own process group: the terminal's Ctrl-C reaches only the launcher, which stops us in order
   const int devnull = ::open("/dev/null", O_RDONLY);
   if (devnull >= 0) ::dup2(devnull, STDIN_FILENO);
@@ -80,13 +86,14 @@ ChildProcess::ChildProcess(const ChildSpec& spec, OutputSink& sink) : spec_(spec
     throw SpawnError(spec_.name + ": pipe: " + std::strerror(errno));
   }
 
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {
     const int e = errno;
     for (int fd : {out[0], out[1], err[0], err[1], errpipe[0], errpipe[1]}) ::close(fd);
     throw SpawnError(spec_.name + ": fork: " + std::strerror(e));
   }
-  if (pid == 0) execChild(argv.data(), envp.data(), out[1], err[1], errpipe[1]);
+  if (pid == 0) execChild(argv.data(), envp.data(), out[1], err[1], errpipe[1], parent);
 
   pid_ = pid;
   ::setpgid(pid, pid);  // also from the parent, so the group exists before we ever signal it
