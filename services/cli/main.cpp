@@ -108,10 +108,16 @@ int runStatus(double duration, int count) {
     for (const auto& [id, s] : poses)
       std::cout << "device " << id << " (localized)     pos " << vec(s.position(), 1e3) << " mm  latency "
                 << s.processing_latency() * 1e3 << " ms\n";
-    for (const auto& [id, s] : planner)
-      std::cout << "planner " << id << "  v_cmd " << vec(s.commanded_velocity(), 1e3) << " mm/s  axis "
-                << vec(s.axis(), 1.0) << "  Omega " << s.omega() << " rad/s" << (s.step_out_limited() ? " (step-out limited)" : "")
-                << "\n";
+    static const char* kPlannerModes[] = {"idle", "velocity", "position", "stopped"};
+    for (const auto& [id, s] : planner) {
+      std::cout << "planner " << id << "  " << kPlannerModes[std::min<int>(s.mode(), 3)] << "  v_cmd "
+                << vec(s.commanded_velocity(), 1e3) << " mm/s  axis " << vec(s.axis(), 1.0) << "  Omega " << s.omega()
+                << " rad/s" << (s.step_out_limited() ? " (step-out limited)" : "");
+      if (s.mode() == 2) {  // closed loop: the error the operator watches shrink
+        std::cout << "  |error| " << dds::fromMsg(s.position_error()).norm() * 1e6 << " um";
+      }
+      std::cout << "\n";
+    }
     if (auto d = drive->latest())
       std::cout << "drive  mode " << kDriveModes[std::min<int>(d->mode(), 4)] << "  |B| " << d->magnitude() * 1e3
                 << " mT (limit scale " << d->limit_scale() << ")  axis " << vec(d->axis(), 1.0) << "  Omega "
