@@ -19,32 +19,28 @@ using Reader = YamlReader;
 
 HelmholtzPair readPair(const Reader& r, const YAML::Node& n, int index) {
   const std::string ctx = "pairs[" + std::to_string(index) + "]";
-  if (!n.IsMap()) r.fail(n, ctx, "must be a map");
   r.onlyKeys(n, ctx, {"name", "axis", "center", "radius", "separation", "turns_per_coil", "resistance", "inductance"});
   HelmholtzPair p;
-  const YAML::Node name = r.require(n, ctx, "name");
-  if (!name.IsScalar() || name.Scalar().empty()) r.fail(name, ctx + ".name", "must be a non-empty string");
-  p.name = name.Scalar();
+  p.name = r.requiredNonEmptyString(n, ctx, "name");
   const Vec3 axis = r.vec3(r.require(n, ctx, "axis"), ctx + ".axis");
   const double scale = axis.cwiseAbs().maxCoeff();
   if (scale == 0.0) r.fail(n["axis"], ctx + ".axis", "must be non-zero (it is normalised to a unit vector)");
   p.axis = (axis / scale).normalized();
-  if (n["center"].IsDefined()) p.center = r.vec3(n["center"], ctx + ".center");
-  p.radius = r.positive(n, ctx, "radius");
-  p.separation = r.positive(n, ctx, "separation");
-  p.turns_per_coil = r.positive(n, ctx, "turns_per_coil");
-  p.resistance = r.positive(n, ctx, "resistance");
-  p.inductance = r.positive(n, ctx, "inductance");
+  p.center = r.vec3(n, ctx, "center", p.center);
+  p.radius = r.requiredPositive(n, ctx, "radius");
+  p.separation = r.requiredPositive(n, ctx, "separation");
+  p.turns_per_coil = r.requiredPositive(n, ctx, "turns_per_coil");
+  p.resistance = r.requiredPositive(n, ctx, "resistance");
+  p.inductance = r.requiredPositive(n, ctx, "inductance");
   return p;
 }
 
 AmplifierLimits readAmplifier(const Reader& r, const YAML::Node& n, const std::string& ctx) {
-  if (!n.IsMap()) r.fail(n, ctx, "must be a map");
   r.onlyKeys(n, ctx, {"continuous_current", "peak_current", "supply_voltage", "voltage_headroom"});
   AmplifierLimits a;
-  a.continuous_current = r.positive(n, ctx, "continuous_current");
-  a.peak_current = r.positive(n, ctx, "peak_current");
-  a.supply_voltage = r.positive(n, ctx, "supply_voltage");
+  a.continuous_current = r.requiredPositive(n, ctx, "continuous_current");
+  a.peak_current = r.requiredPositive(n, ctx, "peak_current");
+  a.supply_voltage = r.requiredPositive(n, ctx, "supply_voltage");
   const YAML::Node h = r.require(n, ctx, "voltage_headroom");
   a.voltage_headroom = r.number(h, ctx + ".voltage_headroom");
   if (a.voltage_headroom < 0.0) r.fail(h, ctx + ".voltage_headroom", "must be >= 0");
@@ -79,14 +75,7 @@ CoilConfig defaultCoilConfig() {
 
 CoilConfig loadCoilConfig(const std::string& path) {
   const Reader r(path);
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(path + ": cannot open file");
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
-  }
+  const YAML::Node root = loadYamlFile(path);
   if (!root.IsMap()) r.fail(root, "(top level)", "must be a map with keys pairs, calibration, amplifiers");
   // pairs: exactly three, in channel order x, y, z.
   const YAML::Node pairs = r.require(root, "", "pairs");
@@ -122,7 +111,6 @@ CoilConfig loadCoilConfig(const std::string& path) {
     cfg.field_per_amp = cfg.system.fieldPerAmpMatrix(Vec3::Zero());
     cfg.calibration_from_model = true;
   } else {
-    if (!cal.IsMap()) r.fail(cal, "calibration", "must be a map");
     r.onlyKeys(cal, "calibration", {"source", "matrix"});
     const YAML::Node src = r.require(cal, "calibration", "source");
     const std::string s = src.IsScalar() ? src.Scalar() : "";

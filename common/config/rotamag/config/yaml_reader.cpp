@@ -1,6 +1,8 @@
 #include "rotamag/config/yaml_reader.h"
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 
 namespace rotamag {
@@ -13,20 +15,35 @@ void YamlReader::fail(const YAML::Node& at, const std::string& key, const std::s
   throw ConfigError(os.str());
 }
 
+void YamlReader::requireMap(const YAML::Node& n, const std::string& key) const {
+  if (!n.IsMap()) fail(n, key.empty() ? "(top level)" : key, "must be a map");
+}
+
 void YamlReader::onlyKeys(const YAML::Node& map, const std::string& ctx,
                           std::initializer_list<const char*> allowed) const {
+  requireMap(map, ctx);
   for (auto it = map.begin(); it != map.end(); ++it) {
-    const std::string k = it->first.as<std::string>();
+    if (!it->first.IsScalar()) fail(it->first, ctx.empty() ? "(top level)" : ctx, "keys must be plain names");
+    const std::string k = it->first.Scalar();
     bool ok = false;
     for (const char* a : allowed) ok = ok || k == a;
-    if (!ok) fail(it->first, ctx.empty() ? k : ctx + "." + k, "unknown key");
+    if (!ok) {
+      std::string list;
+      for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+      fail(it->first, join(ctx, k), "unknown key (allowed: " + list + ")");
+    }
   }
 }
 
-YAML::Node YamlReader::require(const YAML::Node& map, const std::string& ctx, const char* key) const {
+bool YamlReader::has(const YAML::Node& map, const char* key) const {
+  if (!map.IsDefined() || map.IsNull()) return false;
   const YAML::Node n = map[key];
-  if (!n.IsDefined() || n.IsNull()) fail(map, join(ctx, key), "missing required key");
-  return n;
+  return n.IsDefined() && !n.IsNull();
+}
+
+YAML::Node YamlReader::require(const YAML::Node& map, const std::string& ctx, const char* key) const {
+  if (!has(map, key)) fail(map, join(ctx, key), "missing required key");
+  return map[key];
 }
 
 double YamlReader::number(const YAML::Node& n, const std::string& key) const {
@@ -44,52 +61,135 @@ double YamlReader::number(const YAML::Node& n, const std::string& key) const {
 int YamlReader::integer(const YAML::Node& n, const std::string& key) const {
   if (!n.IsScalar()) fail(n, key, "must be an integer");
   try {
-    return n.as<int>();
+    return n.as<int>();  // also takes 0x.. and 0o..
   } catch (const YAML::Exception&) {
-    fail(n, key, "must be an integer (got '" + n.Scalar() + "')");
   }
+  // 1e3 is an integer too; 1.5, 'abc' and values beyond int are not.
+  double v = 0;
+  try {
+    v = n.as<double>();
+  } catch (const YAML::Exception&) {
+    v = NAN;
+  }
+  if (!(std::isfinite(v) && std::floor(v) == v && v >= INT_MIN && v <= INT_MAX))
+    fail(n, key, "must be an integer (got '" + n.Scalar() + "')");
+  return static_cast<int>(v);
 }
 
-double YamlReader::positive(const YAML::Node& map, const std::string& ctx, const char* key) const {
-  const std::string k = join(ctx, key);
-  const YAML::Node n = require(map, ctx, key);
-  const double v = number(n, k);
-  if (!(v > 0.0)) fail(n, k, "must be > 0 (got " + n.Scalar() + ")");
-  return v;
+std::vector<double> YamlReader::numbers(const YAML::Node& n, const std::string& key, std::size_t count) const {
+  if (!n.IsSequence() || n.size() != count) fail(n, key, "must be a list of " + std::to_string(count) + " numbers");
+  std::vector<double> out(count);
+  for (std::size_t i = 0; i < count; ++i) out[i] = number(n[i], key + "[" + std::to_string(i) + "]");
+  return out;
 }
 
 Vec3 YamlReader::vec3(const YAML::Node& n, const std::string& key) const {
-  if (!n.IsSequence() || n.size() != 3) fail(n, key, "must be a list of 3 numbers");
-  Vec3 v;
-  for (int i = 0; i < 3; ++i) v[i] = number(n[i], key + "[" + std::to_string(i) + "]");
+  const std::vector<double> v = numbers(n, key, 3);
+  return Vec3(v[0], v[1], v[2]);
+}
+
+double YamlReader::requiredNumber(const YAML::Node& map, const std::string& ctx, const char* key) const {
+  return number(require(map, ctx, key), join(ctx, key));
+}
+
+double YamlReader::requiredPositive(const YAML::Node& map, const std::string& ctx, const char* key) const {
+  require(map, ctx, key);
+  return positive(map, ctx, key, 0.0);
+}
+
+std::string YamlReader::requiredString(const YAML::Node& map, const std::string& ctx, const char* key) const {
+  const YAML::Node n = require(map, ctx, key);
+  if (!n.IsScalar()) fail(n, join(ctx, key), "must be a string");
+  return n.Scalar();
+}
+
+std::string YamlReader::requiredNonEmptyString(const YAML::Node& map, const std::string& ctx,
+                                               const char* key) const {
+  const YAML::Node n = require(map, ctx, key);
+  if (!n.IsScalar() || n.Scalar().empty()) fail(n, join(ctx, key), "must be a non-empty string");
+  return n.Scalar();
+}
+
+std::vector<double> YamlReader::requiredNumbers(const YAML::Node& map, const std::string& ctx, const char* key,
+                                                std::size_t count) const {
+  return numbers(require(map, ctx, key), join(ctx, key), count);
+}
+
+template <class T>
+T YamlReader::ranged(const YAML::Node& map, const std::string& ctx, const char* key, T fallback, T lo, T hi) const {
+  if (!has(map, key)) return fallback;
+  const YAML::Node n = map[key];
+  const std::string k = join(ctx, key);
+  T v;
+  if constexpr (std::is_integral_v<T>) {
+    v = integer(n, k);
+  } else {
+    v = number(n, k);
+  }
+  if (v < lo || v > hi) {
+    std::ostringstream os;
+    os << "value " << v << " outside [" << lo << ", " << hi << "]";
+    fail(n, k, os.str());
+  }
   return v;
 }
 
-void YamlReader::optNumber(const YAML::Node& map, const std::string& ctx, const char* key, double& out) const {
-  const YAML::Node n = map[key];
-  if (n.IsDefined() && !n.IsNull()) out = number(n, join(ctx, key));
+double YamlReader::number(const YAML::Node& map, const std::string& ctx, const char* key, double fallback, double lo,
+                          double hi) const {
+  return ranged(map, ctx, key, fallback, lo, hi);
 }
 
-void YamlReader::optInt(const YAML::Node& map, const std::string& ctx, const char* key, int& out) const {
-  const YAML::Node n = map[key];
-  if (n.IsDefined() && !n.IsNull()) out = integer(n, join(ctx, key));
+int YamlReader::integer(const YAML::Node& map, const std::string& ctx, const char* key, int fallback, int lo,
+                        int hi) const {
+  return ranged(map, ctx, key, fallback, lo, hi);
 }
 
-void YamlReader::optBool(const YAML::Node& map, const std::string& ctx, const char* key, bool& out) const {
+double YamlReader::positive(const YAML::Node& map, const std::string& ctx, const char* key, double fallback) const {
+  if (!has(map, key)) return fallback;
   const YAML::Node n = map[key];
-  if (!n.IsDefined() || n.IsNull()) return;
+  const double v = number(n, join(ctx, key));
+  if (!(v > 0.0)) fail(n, join(ctx, key), "must be > 0 (got " + n.Scalar() + ")");
+  return v;
+}
+
+bool YamlReader::boolean(const YAML::Node& map, const std::string& ctx, const char* key, bool fallback) const {
+  if (!has(map, key)) return fallback;
+  const YAML::Node n = map[key];
   try {
-    out = n.as<bool>();
+    return n.as<bool>();
   } catch (const YAML::Exception&) {
     fail(n, join(ctx, key), "must be true or false (got '" + (n.IsScalar() ? n.Scalar() : std::string("?")) + "')");
   }
 }
 
-void YamlReader::optString(const YAML::Node& map, const std::string& ctx, const char* key, std::string& out) const {
+std::string YamlReader::string(const YAML::Node& map, const std::string& ctx, const char* key,
+                               const std::string& fallback) const {
+  if (!has(map, key)) return fallback;
   const YAML::Node n = map[key];
-  if (!n.IsDefined() || n.IsNull()) return;
   if (!n.IsScalar()) fail(n, join(ctx, key), "must be a string");
-  out = n.Scalar();
+  return n.Scalar();
+}
+
+Vec3 YamlReader::vec3(const YAML::Node& map, const std::string& ctx, const char* key, const Vec3& fallback) const {
+  if (!has(map, key)) return fallback;
+  return vec3(map[key], join(ctx, key));
+}
+
+YAML::Node loadYamlFile(const std::string& path) {
+  if (!std::ifstream(path)) throw ConfigError(path + ": cannot open file");
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path + ": " + e.what());
+  }
+}
+
+std::string resolveRelative(const std::string& base_file, const std::string& relative) {
+  namespace fs = std::filesystem;
+  if (relative.empty() || fs::path(relative).is_absolute()) return relative;
+  return (fs::path(base_file).parent_path() / relative).lexically_normal().string();
 }
 
 }  // namespace rotamag

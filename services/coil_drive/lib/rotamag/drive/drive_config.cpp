@@ -80,14 +80,7 @@ void validate(const DriveConfig& c, const std::string& src) {
 }
 
 DriveConfig loadDriveConfig(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(path + ": cannot open file");
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ": " + e.what());
-  }
+  const YAML::Node root = loadYamlFile(path);
   DriveConfig c;
   if (root.IsNull()) {
     validate(c, path);
@@ -99,31 +92,30 @@ DriveConfig loadDriveConfig(const std::string& path) {
              {"port", "rate_hz", "status_rate_hz", "watchdog_timeout", "ramp_down_rate", "shutdown_ramp_time",
               "max_axis_rate", "max_omega_accel", "max_magnitude_rate", "max_phase_rate", "max_omega", "max_field",
               "allocation_margin", "start_enabled", "comedi"});
-  r.optString(root, "", "port", c.port);
-  r.optNumber(root, "", "rate_hz", c.rate_hz);
-  r.optNumber(root, "", "status_rate_hz", c.status_rate_hz);
-  r.optNumber(root, "", "watchdog_timeout", c.watchdog_timeout);
-  r.optNumber(root, "", "ramp_down_rate", c.ramp_down_rate);
-  r.optNumber(root, "", "shutdown_ramp_time", c.shutdown_ramp_time);
-  r.optNumber(root, "", "max_axis_rate", c.max_axis_rate);
-  r.optNumber(root, "", "max_omega_accel", c.max_omega_accel);
-  r.optNumber(root, "", "max_magnitude_rate", c.max_magnitude_rate);
-  r.optNumber(root, "", "max_phase_rate", c.max_phase_rate);
-  r.optNumber(root, "", "max_omega", c.max_omega);
-  r.optNumber(root, "", "max_field", c.max_field);
-  r.optNumber(root, "", "allocation_margin", c.allocation_margin);
-  r.optBool(root, "", "start_enabled", c.start_enabled);
+  c.port = r.string(root, "", "port", c.port);
+  c.rate_hz = r.number(root, "", "rate_hz", c.rate_hz);
+  c.status_rate_hz = r.number(root, "", "status_rate_hz", c.status_rate_hz);
+  c.watchdog_timeout = r.number(root, "", "watchdog_timeout", c.watchdog_timeout);
+  c.ramp_down_rate = r.number(root, "", "ramp_down_rate", c.ramp_down_rate);
+  c.shutdown_ramp_time = r.number(root, "", "shutdown_ramp_time", c.shutdown_ramp_time);
+  c.max_axis_rate = r.number(root, "", "max_axis_rate", c.max_axis_rate);
+  c.max_omega_accel = r.number(root, "", "max_omega_accel", c.max_omega_accel);
+  c.max_magnitude_rate = r.number(root, "", "max_magnitude_rate", c.max_magnitude_rate);
+  c.max_phase_rate = r.number(root, "", "max_phase_rate", c.max_phase_rate);
+  c.max_omega = r.number(root, "", "max_omega", c.max_omega);
+  c.max_field = r.number(root, "", "max_field", c.max_field);
+  c.allocation_margin = r.number(root, "", "allocation_margin", c.allocation_margin);
+  c.start_enabled = r.boolean(root, "", "start_enabled", c.start_enabled);
   const YAML::Node cm = root["comedi"];
   if (cm.IsDefined() && !cm.IsNull()) {
-    if (!cm.IsMap()) r.fail(cm, "comedi", "must be a map");
     r.onlyKeys(cm, "comedi", {"device", "subdevice", "channels", "range", "voltage_range", "volts_per_amp", "offset_volts"});
-    r.optString(cm, "comedi", "device", c.comedi.device);
-    r.optInt(cm, "comedi", "subdevice", c.comedi.subdevice);
-    r.optList(cm, "comedi", "channels", c.comedi.channels);
-    r.optInt(cm, "comedi", "range", c.comedi.range);
-    r.optList(cm, "comedi", "voltage_range", c.comedi.voltage_range);
-    r.optList(cm, "comedi", "volts_per_amp", c.comedi.volts_per_amp);
-    r.optList(cm, "comedi", "offset_volts", c.comedi.offset_volts);
+    c.comedi.device = r.string(cm, "comedi", "device", c.comedi.device);
+    c.comedi.subdevice = r.integer(cm, "comedi", "subdevice", c.comedi.subdevice);
+    c.comedi.channels = r.list(cm, "comedi", "channels", c.comedi.channels);
+    c.comedi.range = r.integer(cm, "comedi", "range", c.comedi.range);
+    c.comedi.voltage_range = r.list(cm, "comedi", "voltage_range", c.comedi.voltage_range);
+    c.comedi.volts_per_amp = r.list(cm, "comedi", "volts_per_amp", c.comedi.volts_per_amp);
+    c.comedi.offset_volts = r.list(cm, "comedi", "offset_volts", c.comedi.offset_volts);
   }
   validate(c, path);
   return c;

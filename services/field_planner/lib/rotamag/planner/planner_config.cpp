@@ -1,7 +1,6 @@
 #include "rotamag/planner/planner_config.h"
 
 #include <cmath>
-#include <filesystem>
 
 #include <yaml-cpp/yaml.h>
 
@@ -11,55 +10,43 @@
 namespace rotamag {
 
 PlannerConfig loadPlannerConfig(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ": cannot read planner config: " + e.what());
-  }
+  const YAML::Node root = loadYamlFile(path);
   PlannerConfig c;
   const YamlReader r(path);
   if (root.IsNull()) throw ConfigError(path + ": empty file (needs at least 'devices')");
   if (!root.IsMap()) r.fail(root, "(top level)", "must be a map of keys");
   r.onlyKeys(root, "", {"rate_hz", "active_device", "devices", "limits", "closed_loop"});
-  // Every number here is a rate, a limit or a gain: finite and > 0.
-  auto number = [&](const YAML::Node& map, const char* ctx, const char* key, double fallback) {
-    if (!map.IsDefined() || map.IsNull() || !map[key].IsDefined() || map[key].IsNull()) return fallback;
-    const std::string k = YamlReader::join(ctx, key);
-    const double v = r.number(map[key], k);
-    if (!(v > 0)) r.fail(map[key], k, "must be > 0");
-    return v;
-  };
-  c.rate_hz = number(root, "", "rate_hz", c.rate_hz);
+  // Every number here is a rate, a limit or a gain: finite and > 0 (r.positive). An absent section keeps all its
+  // defaults.
+  c.rate_hz = r.positive(root, "", "rate_hz", c.rate_hz);
   const YAML::Node lim = root["limits"];
   if (lim.IsDefined() && !lim.IsNull()) {
-    if (!lim.IsMap()) r.fail(lim, "limits", "must be a map");
     r.onlyKeys(lim, "limits", {"max_speed", "max_acceleration", "step_out_margin"});
   }
-  c.limits.max_speed = number(lim, "limits", "max_speed", c.limits.max_speed);
-  c.limits.max_acceleration = number(lim, "limits", "max_acceleration", c.limits.max_acceleration);
-  c.limits.step_out_margin = number(lim, "limits", "step_out_margin", c.limits.step_out_margin);
+  c.limits.max_speed = r.positive(lim, "limits", "max_speed", c.limits.max_speed);
+  c.limits.max_acceleration = r.positive(lim, "limits", "max_acceleration", c.limits.max_acceleration);
+  c.limits.step_out_margin = r.positive(lim, "limits", "step_out_margin", c.limits.step_out_margin);
   if (c.limits.step_out_margin > 1) r.fail(lim["step_out_margin"], "limits.step_out_margin", "must be <= 1");
 
   const YAML::Node cl = root["closed_loop"];
   if (cl.IsDefined() && !cl.IsNull()) {
-    if (!cl.IsMap()) r.fail(cl, "closed_loop", "must be a map");
     r.onlyKeys(cl, "closed_loop",
                {"kp", "ki", "max_integral_velocity", "default_speed", "tolerance", "lateral_gain",
                 "correction_time_constant", "localization_timeout", "step_on_pose"});
-    r.optBool(cl, "closed_loop", "step_on_pose", c.step_on_pose);
+    c.step_on_pose = r.boolean(cl, "closed_loop", "step_on_pose", c.step_on_pose);
   }
-  c.closed_loop.kp = number(cl, "closed_loop", "kp", c.closed_loop.kp);
-  c.closed_loop.ki = number(cl, "closed_loop", "ki", c.closed_loop.ki);
-  c.closed_loop.max_integral_velocity = number(cl, "closed_loop", "max_integral_velocity", c.closed_loop.max_integral_velocity);
-  c.closed_loop.default_speed = number(cl, "closed_loop", "default_speed", c.closed_loop.default_speed);
-  c.closed_loop.tolerance = number(cl, "closed_loop", "tolerance", c.closed_loop.tolerance);
-  c.closed_loop.lateral_gain = number(cl, "closed_loop", "lateral_gain", c.closed_loop.lateral_gain);
+  c.closed_loop.kp = r.positive(cl, "closed_loop", "kp", c.closed_loop.kp);
+  c.closed_loop.ki = r.positive(cl, "closed_loop", "ki", c.closed_loop.ki);
+  c.closed_loop.max_integral_velocity =
+      r.positive(cl, "closed_loop", "max_integral_velocity", c.closed_loop.max_integral_velocity);
+  c.closed_loop.default_speed = r.positive(cl, "closed_loop", "default_speed", c.closed_loop.default_speed);
+  c.closed_loop.tolerance = r.positive(cl, "closed_loop", "tolerance", c.closed_loop.tolerance);
+  c.closed_loop.lateral_gain = r.positive(cl, "closed_loop", "lateral_gain", c.closed_loop.lateral_gain);
   c.closed_loop.correction_time_constant =
-      number(cl, "closed_loop", "correction_time_constant", c.closed_loop.correction_time_constant);
+      r.positive(cl, "closed_loop", "correction_time_constant", c.closed_loop.correction_time_constant);
   c.closed_loop.max_speed = 0.98 * c.limits.max_speed;  // stays strictly inside the planner's own check
   c.closed_loop.max_acceleration = c.limits.max_acceleration;
-  c.localization_timeout = number(cl, "closed_loop", "localization_timeout", c.localization_timeout);
+  c.localization_timeout = r.positive(cl, "closed_loop", "localization_timeout", c.localization_timeout);
   try {
     c.closed_loop.validate();
   } catch (const std::exception& e) {
@@ -69,12 +56,9 @@ PlannerConfig loadPlannerConfig(const std::string& path) {
   const YAML::Node devs = root["devices"];
   if (!devs || !devs.IsSequence() || devs.size() == 0)
     throw ConfigError(path + ": 'devices' must list at least one {calibration: FILE}");
-  const std::filesystem::path base = std::filesystem::path(path).parent_path();
   for (const auto& d : devs) {
     if (!d["calibration"]) throw ConfigError(path + ": each device needs a 'calibration' file");
-    std::filesystem::path p = d["calibration"].as<std::string>();
-    if (p.is_relative()) p = base / p;
-    c.devices.push_back(loadDeviceCalibration(p.string()));
+    c.devices.push_back(loadDeviceCalibration(resolveRelative(path, d["calibration"].as<std::string>())));
   }
   c.active_device = root["active_device"] ? root["active_device"].as<std::string>() : c.devices.front().device_id;
   bool found = false;

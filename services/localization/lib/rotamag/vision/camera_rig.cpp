@@ -5,7 +5,7 @@
 #include <set>
 #include <sstream>
 
-#include "rotamag/vision/yaml_reader.h"
+#include "rotamag/config/yaml_reader.h"
 
 namespace rotamag::vision {
 
@@ -17,10 +17,10 @@ void readCameraFields(const YamlReader& r, const YAML::Node& n, const std::strin
   cam.height = r.integer(n, ctx, "height", 0, 16, 8192);
   if (!n["width"].IsDefined()) r.require(n, ctx, "width");
   if (!n["height"].IsDefined()) r.require(n, ctx, "height");
-  const auto k = r.numbers(n, ctx, "camera_matrix", 9);
-  const auto d = r.numbers(n, ctx, "distortion", 5);
-  const auto rot = r.numbers(n, ctx, "rotation", 9);
-  const auto tr = r.numbers(n, ctx, "translation", 3);
+  const auto k = r.requiredNumbers(n, ctx, "camera_matrix", 9);
+  const auto d = r.requiredNumbers(n, ctx, "distortion", 5);
+  const auto rot = r.requiredNumbers(n, ctx, "rotation", 9);
+  const auto tr = r.requiredNumbers(n, ctx, "translation", 3);
   for (int i = 0; i < 9; ++i) {
     cam.K.val[i] = k[i];
     cam.R.val[i] = rot[i];
@@ -46,7 +46,7 @@ void writeList(std::ostream& os, const char* key, const double* v, int n, const 
 
 CameraModel loadCameraCalibration(const std::string& path) {
   const YamlReader r(path);
-  const YAML::Node root = loadYaml(path);
+  const YAML::Node root = loadYamlFile(path);
   r.onlyKeys(root, "", {"camera_id", "width", "height", "camera_matrix", "distortion", "rotation", "translation",
                         "rms_reprojection_error", "note"});
   CameraModel cam;
@@ -86,7 +86,7 @@ std::vector<CameraModel> CameraRig::models() const {
 
 CameraRig loadCameraRig(const std::string& path) {
   const YamlReader r(path);
-  const YAML::Node root = loadYaml(path);
+  const YAML::Node root = loadYamlFile(path);
   r.onlyKeys(root, "", {"frame_rate", "cameras", "rendering"});
   CameraRig rig;
   rig.frame_rate = r.number(root, "", "frame_rate", 30.0, 0.1, 1000.0);

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "rotamag/config/coil_config.h"
-#include "rotamag/vision/yaml_reader.h"
+#include "rotamag/config/yaml_reader.h"
 
 namespace rotamag::vision {
 
@@ -43,7 +43,7 @@ double DeviceGeometry::boundingRadius() const {
 
 DeviceGeometry loadDeviceGeometry(const std::string& path) {
   const YamlReader r(path);
-  const YAML::Node root = loadYaml(path);
+  const YAML::Node root = loadYamlFile(path);
   DeviceGeometry g;
   const YAML::Node h = r.require(root, "", "helix");
   g.turns = r.requiredNumber(h, "helix", "turns");

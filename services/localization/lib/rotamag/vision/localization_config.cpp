@@ -1,12 +1,12 @@
 #include "rotamag/vision/localization_config.h"
 
-#include "rotamag/vision/yaml_reader.h"
+#include "rotamag/config/yaml_reader.h"
 
 namespace rotamag::vision {
 
 LocalizationConfig loadLocalizationConfig(const std::string& path) {
   const YamlReader r(path);
-  const YAML::Node root = loadYaml(path);
+  const YAML::Node root = loadYamlFile(path);
   r.onlyKeys(root, "", {"source", "cameras_file", "use_calibration_topic", "devices", "segmentation", "stereo",
                         "tracker", "grouping", "video"});
   LocalizationConfig cfg;
@@ -31,7 +31,7 @@ LocalizationConfig loadLocalizationConfig(const std::string& path) {
       if (other.device_id == dc.device_id) r.fail(d, ctx + ".device_id", "duplicate device_id");
     if (d["geometry"].IsDefined()) dc.geometry = loadDeviceGeometry(resolveRelative(path, r.requiredString(d, ctx, "geometry")));
     if (d["initial_position"].IsDefined()) {
-      const auto p = r.numbers(d, ctx, "initial_position", 3);
+      const auto p = r.requiredNumbers(d, ctx, "initial_position", 3);
       dc.initial_position = Eigen::Vector3d(p[0], p[1], p[2]);
     }
     cfg.devices.push_back(dc);

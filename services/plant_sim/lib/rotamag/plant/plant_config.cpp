@@ -2,23 +2,14 @@
 #include "rotamag/plant/plant_config.h"
 
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
 
-#include "rotamag/plant/yaml_fields.h"
+#include "rotamag/config/yaml_reader.h"
 
 namespace rotamag::plant {
 namespace {
-
-namespace fs = std::filesystem;
-
-std::string resolveBeside(const std::string& base_file, const std::string& relative) {
-  const fs::path p(relative);
-  if (p.is_absolute()) return p.string();
-  return (fs::path(base_file).parent_path() / p).lexically_normal().string();
-}
 
 std::string num(double v) {
   std::ostringstream os;
@@ -26,7 +17,7 @@ std::string num(double v) {
   return os.str();
 }
 
-void readMagnet(const YamlFields& y, const YAML::Node& n, DeviceSpec& s) {
+void readMagnet(const YamlReader& y, const YAML::Node& n, DeviceSpec& s) {
   y.requireMap(n, "magnet");
   y.onlyKeys(n, "magnet", {"direction", "moment", "remanence", "radius", "length"});
   s.dipole_direction = y.vec3(n, "magnet", "direction", s.dipole_direction);
@@ -78,14 +69,14 @@ void validate(const DeviceSpec& s) {
 }
 
 DeviceSpec loadDeviceSpec(const std::string& path) {
-  const YamlFields y(path);
+  const YamlReader y(path);
   const YAML::Node root = loadYamlFile(path);
   y.requireMap(root, "");
   y.onlyKeys(root, "", {"device_id", "helix", "head", "magnet", "mass", "volume", "center_of_mass_offset",
                         "resistance_model", "measured"});
   DeviceSpec s;
   s.source_file = path;
-  s.device_id = y.string(root, "", "device_id");
+  s.device_id = y.requiredNonEmptyString(root, "", "device_id");
 
   const YAML::Node helix = y.require(root, "", "helix");
   y.requireMap(helix, "helix");
@@ -111,7 +102,8 @@ DeviceSpec loadDeviceSpec(const std::string& path) {
   s.volume = y.requiredPositive(root, "", "volume");
   s.com_offset = y.number(root, "", "center_of_mass_offset", 0.0);
 
-  const std::string model = y.has(root, "resistance_model") ? y.string(root, "", "resistance_model") : "rft";
+  const std::string model =
+      y.has(root, "resistance_model") ? y.requiredNonEmptyString(root, "", "resistance_model") : "rft";
   if (model == "rft") {
     s.resistance_model = ResistanceModel::kRft;
   } else if (model == "measured") {
@@ -168,7 +160,7 @@ void validate(const PlantConfig& c) {
 }
 
 PlantConfig loadPlantConfig(const std::string& path) {
-  const YamlFields y(path);
+  const YamlReader y(path);
   const YAML::Node root = loadYamlFile(path);
   y.requireMap(root, "");
   y.onlyKeys(root, "", {"fluid", "gravity", "coils", "amplifier", "devices", "integration", "publish", "cameras"});
@@ -187,8 +179,8 @@ PlantConfig loadPlantConfig(const std::string& path) {
 
   if (y.has(root, "coils")) {
     const YAML::Node n = root["coils"];
-    if (!n.IsScalar()) y.fail(n, "coils", "must be a path to a coils.yaml file");
-    c.coils_file = resolveBeside(path, n.Scalar());
+    if (!n.IsScalar() || n.Scalar().empty()) y.fail(n, "coils", "must be a path to a coils.yaml file");
+    c.coils_file = resolveRelative(path, n.Scalar());
     c.coils = loadCoilConfig(c.coils_file);  // throws its own ConfigError naming that file
   }
 
@@ -209,8 +201,8 @@ PlantConfig loadPlantConfig(const std::string& path) {
     y.requireMap(d, ctx);
     y.onlyKeys(d, ctx, {"file", "initial_position", "initial_axis", "initial_roll"});
     DevicePlacement placement;
-    placement.file = y.string(d, ctx, "file");
-    placement.spec = loadDeviceSpec(resolveBeside(path, placement.file));
+    placement.file = y.requiredNonEmptyString(d, ctx, "file");
+    placement.spec = loadDeviceSpec(resolveRelative(path, placement.file));
     placement.initial_position = y.vec3(d, ctx, "initial_position", placement.initial_position);
     placement.initial_axis = y.vec3(d, ctx, "initial_axis", placement.initial_axis);
     if (placement.initial_axis.norm() < 1e-12) y.fail(d["initial_axis"], ctx + ".initial_axis", "must not be zero");
@@ -241,7 +233,7 @@ PlantConfig loadPlantConfig(const std::string& path) {
   if (y.has(root, "cameras")) {
     const YAML::Node n = root["cameras"];
     if (!n.IsScalar() || n.Scalar().empty()) y.fail(n, "cameras", "must be a path to a camera rig file (cameras.yaml)");
-    c.cameras_file = resolveBeside(path, n.Scalar());
+    c.cameras_file = resolveRelative(path, n.Scalar());
     // The rig itself is parsed and checked against this plant by loadPlantCameras (plant_cameras.h).
     if (!std::ifstream(c.cameras_file)) y.fail(n, "cameras", "cannot open camera rig file '" + c.cameras_file + "'");
   }
