@@ -49,3 +49,17 @@ foreach(t ProcessHygiene.OnlyUnusedFilesOfTheKilledProcessAreRemoved ProcessHygi
           ProcessHygiene.ServiceDiesWithKilledTestProcess)
   rotamag_integration_test(integration_process_hygiene ${t})
 endforeach()
+
+# Tests that judge the physics of a paced, real-time stack (hover drift, velocity, tracking within tens of µm)
+# take turns: three such stacks (plant + 1 kHz drive + planner, with camera rendering and localization for the
+# closed loop) on two cores starve each other's loops (a late drive tick is a field error the swimmer feels),
+# which measures the machine, not the code. Short and timing-tolerant tests still run beside them.
+set(ROTAMAG_PACED_TESTS integration_helmholtz.HelmholtzBench.HorizontalVelocityMatchesCommand
+    integration_helmholtz.HelmholtzBench.HoverHoldsAltitude integration_helmholtz.HelmholtzBench.ThirtyDegreesDownGoesDown)
+if(TARGET rotamag-localization)
+  list(APPEND ROTAMAG_PACED_TESTS integration_closed_loop.ClosedLoop.LocalizationMatchesGroundTruth
+       integration_closed_loop.ClosedLoop.ViscosityFifteenPercentHigh integration_closed_loop.ClosedLoop.ViscosityFifteenPercentLow
+       integration_closed_loop.ClosedLoop.GoalWithoutHoldStopsOnArrival integration_closed_loop.ClosedLoop.LocalizationLostStopsMotion)
+endif()
+# A high COST starts this serial chain first (it is the suite's critical path).
+set_tests_properties(${ROTAMAG_PACED_TESTS} PROPERTIES RESOURCE_LOCK paced_stack COST 1000)
