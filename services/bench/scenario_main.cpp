@@ -5,11 +5,13 @@
 // --replot redraws the table and picture from the CSV files of an earlier run, without DDS.
 // Exit: 0 done, 2 bad scenario (or unreadable CSV), 3 peers not found, 4 no ground truth recorded, 5 an expectation failed,
 // 130 interrupted (outputs are still written).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <thread>
 
 #include <CLI/CLI.hpp>
@@ -160,9 +162,33 @@ int main(int argc, char** argv) {
   double waiting_since = -1;      // [s] since when a closed-loop segment waits for a fresh pose (-1: not waiting)
   std::vector<std::string> skipped;
   std::string closed_reason;
+  // The device's localized position at the scenario start (its first fresh pose): what recentre segments
+  // return to, so that the open loop's drift is not carried from one figure into the next.
+  std::optional<Vec3> origin;
+  std::optional<Vec3> recentre_target;  // of the recentre being flown: checked when it ends
   auto goalFor = [&](const Segment& s, const Vec3& start, int seg) {
     std::vector<Vec3> wps;
     std::vector<double> speeds;
+    if (s.recentre) {
+      const Vec3 base = origin.value_or(start);
+      Vec3 from = start;
+      for (const auto& p : s.path) {
+        const Vec3 to = base + p.offset;
+        // A descent no faster than max_descent: near free sinking Omega -> 0 (docs/bench.md).
+        const double len = (to - from).norm();
+        const double down = len > 0 ? -(to - from).z() / len : 0.0;
+        const double speed = down > 0 ? std::min(p.speed, s.max_descent / down) : p.speed;
+        if (speed < p.speed) {
+          spdlog::info("scenario: '{}' descends {:.2f} mm: at {:.3f} mm/s ({:.3f} mm/s down) instead of {:.3f}", s.name,
+                       -(to - from).z() * 1e3, speed * 1e3, s.max_descent * 1e3, p.speed * 1e3);
+        }
+        wps.push_back(to), speeds.push_back(speed);
+        from = to;
+      }
+      recentre_target = wps.back();
+      node.sendGoal(start, wps, speeds, sc.goal_tolerance, seg);
+      return;
+    }
     if (s.hold) {
       wps.push_back(start);
       speeds.push_back(0.0);  // a single waypoint at the start: hold it
@@ -180,10 +206,36 @@ int main(int argc, char** argv) {
     std::this_thread::sleep_until(t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(t)));
     const int seg = sc.segmentAt(t);
     const Segment& s = sc.segments[static_cast<size_t>(seg)];
+    if (!origin) {
+      const auto p = node.latestPose();
+      if (p && p->second <= kFreshPose) {
+        origin = p->first;
+        spdlog::info("[{:6.1f} s] start position (localized): ({:.3f}, {:.3f}, {:.3f}) mm", t, origin->x() * 1e3,
+                     origin->y() * 1e3, origin->z() * 1e3);
+      }
+    }
     if (seg != last_segment) {
+      if (recentre_target) {
+        // The next segment starts from here: a re-centre that has not arrived and settled hands on its
+        // motion (a hold then brakes past its start, a path starts off its line), so say so.
+        const auto p = node.latestPose();
+        if (p && p->second <= kFreshPose) {
+          const double miss = (p->first - *recentre_target).norm();
+          const auto& prev = sc.segments[static_cast<size_t>(last_segment)];
+          if (miss > 0.1e-3) {
+            spdlog::warn("scenario: '{}' ended {:.0f} um from its target (not settled; lengthen its duration)", prev.name, miss * 1e6);
+          } else {
+            spdlog::info("scenario: '{}' ended {:.0f} um from its target", prev.name, miss * 1e6);
+          }
+        }
+        recentre_target.reset();
+      }
       if (s.closed) {
         spdlog::info("[{:6.1f} s] segment {}/{} '{}' (closed loop): {} for {:.1f} s", t, seg + 1, sc.segments.size(), s.name,
                      s.hold ? std::string("hold the position") :
+                     s.recentre ? fmt::format("back to the start position + ({:.1f}, {:.1f}, {:.1f}) mm at {:.3f} mm/s",
+                                              s.path[0].offset.x() * 1e3, s.path[0].offset.y() * 1e3,
+                                              s.path[0].offset.z() * 1e3, s.pathSpeed() * 1e3) :
                               fmt::format("{} waypoints at {:.3f} mm/s", s.path.size(), s.pathSpeed() * 1e3), s.duration);
       } else {
         spdlog::info("[{:6.1f} s] segment {}/{} '{}': {:.3f} mm/s for {:.1f} s", t, seg + 1, sc.segments.size(), s.name,

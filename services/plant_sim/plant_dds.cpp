@@ -74,7 +74,9 @@ PlantDdsService::PlantDdsService(const PlantModel& model, dds::Node& node, Camer
   truth_msg_.header().frame_id("world");
 }
 
-PlantDdsService::~PlantDdsService() = default;
+PlantDdsService::~PlantDdsService() {
+  command_reader_.reset();  // no callback into pending_ / mutex_ (declared after the reader) while they go away
+}
 
 std::string PlantDdsService::validateCommand(const PlantModel& model, const msg::CoilCommand& c) {
   std::ostringstream why;

@@ -14,20 +14,14 @@
 #include "rotamag/bench/plant_override.h"
 #include "rotamag/bench/report.h"
 #include "rotamag/bench/scenario.h"
+#include "scenario_test_util.h"
 
 using namespace rotamag;
 using namespace rotamag::bench;
 
 namespace {
 
-std::string errorOf(const std::string& yaml) {
-  try {
-    parseScenario(yaml, "s.yaml");
-  } catch (const ScenarioError& e) {
-    return e.what();
-  }
-  return "";
-}
+using rotamag::bench::testing::errorOf;
 
 template <class F>
 std::vector<GroundTruthSample> sampled(F p, double t0, double t1, double rate) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "rotamag/bench/scenario.h"
+#include "scenario_test_util.h"
 
 using namespace rotamag;
 using namespace rotamag::bench;
@@ -35,14 +36,7 @@ segments:
     duration: 5
 )";
 
-std::string errorOf(const std::string& yaml) {
-  try {
-    parseScenario(yaml, "s.yaml");
-  } catch (const ScenarioError& e) {
-    return e.what();
-  }
-  return "";
-}
+using rotamag::bench::testing::errorOf;
 }  // namespace
 
 TEST(Scenario, ParsesSegmentsAndTimes) {

@@ -45,19 +45,34 @@ const cv::Scalar kClosed(20, 130, 240), kClosedCmd(0, 70, 150);
 const cv::Scalar kPose(90, 170, 90);
 
 // The dead-reckoned open-loop path: the ground-truth start plus the integral of the velocity commands (each
-// held until the next), where the operator expects the device; NaN breaks it across closed-loop segments.
+// held until the next), where the operator expects the device; NaN breaks it across closed-loop segments, and
+// it restarts from the ground truth at the first command after one (the closed loop moved the device).
 std::vector<Vec3> commandedOpenLoopPath(const Scenario& sc, const Recording& rec) {
   std::vector<Vec3> out;
   const auto& gt = rec.ground_truth;
-  if (gt.empty() || rec.commands.empty()) return out;
+  if (gt.empty() || rec.commands.empty() || sc.segments.empty()) return out;
+  const int last = static_cast<int>(sc.segments.size()) - 1;
+  auto closed = [&](int seg) { return sc.segments[static_cast<size_t>(std::clamp(seg, 0, last))].closed; };
+  // Between two commands: was any closed-loop segment in between (or are they in one)?
+  auto crossesClosed = [&](int a, int b) {
+    for (int k = std::clamp(std::min(a, b), 0, last); k <= std::clamp(std::max(a, b), 0, last); ++k) {
+      if (sc.segments[static_cast<size_t>(k)].closed) return true;
+    }
+    return false;
+  };
   Vec3 p = positionAt(gt, rec.commands.front().t);
-  out.push_back(p);
+  bool broken = closed(rec.commands.front().segment);
+  if (!broken) out.push_back(p);
   for (size_t i = 1; i < rec.commands.size(); ++i) {
     const auto& a = rec.commands[i - 1];
     const auto& b = rec.commands[i];
-    if (sc.segments[static_cast<size_t>(std::clamp(a.segment, 0, static_cast<int>(sc.segments.size()) - 1))].closed) continue;
-    if (b.segment != a.segment && sc.segments[static_cast<size_t>(std::clamp(b.segment, 0, static_cast<int>(sc.segments.size()) - 1))].closed) {
-      out.push_back(Vec3::Constant(kNaN));
+    if (crossesClosed(a.segment, b.segment)) {
+      if (!broken && !out.empty()) out.push_back(Vec3::Constant(kNaN));
+      broken = true;
+      if (closed(b.segment)) continue;  // hovering through a skipped closed segment: not dead reckoning
+      p = positionAt(gt, b.t);
+      out.push_back(p);
+      broken = false;
       continue;
     }
     p += a.velocity * (b.t - a.t);

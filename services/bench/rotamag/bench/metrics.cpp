@@ -231,8 +231,11 @@ void closedLoopMetrics(const Segment& seg, int index, const std::vector<GroundTr
     return;
   }
   const std::vector<Vec3> commanded_path = goal->polyline();
-  // From the goal on (the runner may have waited for a fresh pose before sending it).
-  const double from = std::max(seg.start, goal->t);
+  // From the goal on (the runner may have waited for a fresh pose before sending it). A hold is judged once
+  // settled, over the same window as its achieved velocity (the last 60 %): the device comes to it from a
+  // re-centre or a path and still carries that motion for the first seconds; "holds within +-50 um" is the
+  // steady state (the integration test ClosedLoop.Viscosity* judges it the same way, after settling).
+  const double from = seg.hold ? std::max({seg.start, goal->t, m.window_start}) : std::max(seg.start, goal->t);
   const double worst = maxDistanceToPolyline(gt, from, seg.end(), seg.hold ? std::vector<Vec3>{goal->waypoints.back()} : commanded_path);
   (seg.hold ? m.max_hold_error_um : m.max_cross_track_um) = worst * 1e6;
 

@@ -210,12 +210,12 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& origin, 
     const YAML::Node n = segs[i];
     const std::string where = "segments[" + std::to_string(i) + "]";
     ctx.checkKeys(n, where, {"name", "duration", "velocity", "ramp", "ramp_steps", "turn", "report", "expect", "figure",
-                             "path", "hold", "margin"});
+                             "path", "hold", "margin", "recentre"});
     Segment s;
     s.name = n["name"] ? n["name"].as<std::string>() : "segment " + std::to_string(i + 1);
     if (n["figure"]) s.figure = n["figure"].as<std::string>();
-    const int kinds = (n["velocity"] ? 1 : 0) + (n["path"] ? 1 : 0) + (n["hold"] ? 1 : 0);
-    if (kinds > 1) ctx.fail(n, where, "give one of 'velocity' (open loop), 'path' or 'hold' (closed loop)");
+    const int kinds = (n["velocity"] ? 1 : 0) + (n["path"] ? 1 : 0) + (n["hold"] ? 1 : 0) + (n["recentre"] ? 1 : 0);
+    if (kinds > 1) ctx.fail(n, where, "give one of 'velocity' (open loop), 'path', 'hold' or 'recentre' (closed loop)");
     if (n["hold"]) {
       try {
         s.hold = n["hold"].as<bool>();
@@ -224,12 +224,29 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& origin, 
       }
       if (!s.hold) ctx.fail(n["hold"], where + ".hold", "must be true (leave it out for an open-loop segment)");
     }
-    s.closed = s.hold || n["path"];
+    s.recentre = static_cast<bool>(n["recentre"]);
+    s.closed = s.hold || n["path"] || s.recentre;
     if (s.closed) {
       for (const char* k : {"ramp", "ramp_steps", "turn"}) {
         if (n[k]) ctx.fail(n[k], where + "." + k, "applies to open-loop (velocity) segments only");
       }
-      if (!s.hold) {
+      if (s.recentre) {
+        // {position_mm, speed_mm_s}: the point relative to the scenario's start position. How far it is depends
+        // on the drift, so the segment needs a duration; it is not a figure, so not in the table by default.
+        const YAML::Node rn = n["recentre"];
+        if (!rn.IsMap()) ctx.fail(rn, where + ".recentre", "must be {position_mm: [x, y, z], speed_mm_s: v}");
+        ctx.checkKeys(rn, where + ".recentre", {"position_mm", "speed_mm_s", "max_descent_mm_s"});
+        if (rn["max_descent_mm_s"]) s.max_descent = ctx.positive(rn["max_descent_mm_s"], where + ".recentre.max_descent_mm_s", false) * 1e-3;
+        YAML::Node point, list;
+        for (const char* k : {"position_mm", "speed_mm_s"}) {
+          if (rn[k]) point[k] = rn[k];
+        }
+        list.push_back(point);
+        s.path = parsePath(ctx, list, where + ".recentre", duration_scale);
+        if (!n["duration"]) ctx.fail(n, where, "a recentre needs 'duration' (s): its distance is known only in flight");
+        if (n["margin"]) ctx.fail(n["margin"], where + ".margin", "applies to paths; a recentre's 'duration' is all it gets");
+        s.report = false;
+      } else if (!s.hold) {
         s.path = parsePath(ctx, n["path"], where + ".path", duration_scale);
         s.expected_duration = pathDuration(s.path);
       }
@@ -272,6 +289,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& origin, 
     }
     if (n["report"]) s.report = n["report"].as<bool>();
     if (const YAML::Node e = n["expect"]) {
+      if (s.recentre) ctx.fail(e, where + ".expect", "a recentre has no bounds (it is not a figure)");
       ctx.checkKeys(e, where + ".expect", {"speed_error", "direction_error_deg", "altitude_drift_um", "cross_track_um", "hold_error_um"});
       if (e["speed_error"]) s.expect.speed_error = ctx.positive(e["speed_error"], where + ".expect.speed_error", true);
       if (e["direction_error_deg"]) s.expect.direction_error_deg = ctx.positive(e["direction_error_deg"], where + ".expect.direction_error_deg", true);

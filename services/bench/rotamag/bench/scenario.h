@@ -3,7 +3,9 @@
 // segment is a commanded world velocity held for a duration, reached by a ramp from the previous segment's
 // last command, and optionally turned at constant speed (the seed's U-turn, ch.2 fig.8). A closed-loop
 // segment is one rotamag/device/goal for the field planner's path follower: a waypoint path relative to the
-// device's localized position at the segment start, or a hold of that position. SI units in code (s, m,
+// device's localized position at the segment start, or a hold of that position, or a re-centring: a straight
+// path to a point given relative to the device's localized position at the scenario start (the open loop's
+// drift would otherwise carry the device out of the cameras' view). SI units in code (s, m,
 // m/s, rad); the file gives open-loop velocities in m/s, path waypoints in mm and mm/s, angles in degrees.
 #include <optional>
 #include <stdexcept>
@@ -57,6 +59,10 @@ struct Segment {
   bool closed = false;
   bool hold = false;                 // closed: hold the position at the segment start
   std::vector<PathPoint> path;       // closed, not hold: waypoints relative to the start position
+  bool recentre = false;             // closed: path = one point relative to the scenario's start position
+  // recentre: cap on the descending part of its speed [m/s]. A descent near free sinking needs Omega -> 0,
+  // where the swimmer's axis is barely held and the feedback overshoots (docs/bench.md).
+  double max_descent = 0.1e-3;
   double expected_duration = 0;      // closed path: sum of leg length / leg speed [s] (hold: 0)
 
   double end() const { return start + duration; }
