@@ -97,8 +97,10 @@ segments:
     ramp: 3
 
   - name: re-centre before fig.6
-    recentre: {position_mm: [-5, 0, 0], speed_mm_s: 0.2}
-    duration: 44      # up to ~7 mm (5.6 along -x, 1.9 across from the U-turn, 2.2 up or 3.5 down)
+    recentre: {position_mm: [-5, 0, 1], speed_mm_s: 0.2}
+    duration: 44      # up to ~7 mm (5.6 along -x, 1.9 across from the U-turn, 2.2 up or 3.5 down). 1 mm up:
+                      # at 0.85 fig.6 and its hover sink ~4.5 mm, and the hovering swimmer's head must stay
+                      # inside the view (a cut view gives no pose, docs/vision.md); at 1.15 it climbs ~2.4 mm
 
   # fig.6 (along +x)
   - name: accelerate to 0.35 mm/s
