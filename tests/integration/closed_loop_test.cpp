@@ -56,6 +56,18 @@ void sendPathAccepted(BenchStack& s, const std::vector<std::pair<Vec3, double>>&
   throw std::runtime_error("planner never accepted the path\n" + s.logs());
 }
 
+// Bounded wait until every coil current is below 20 mA (the drive's safe state reached the plant).
+bool waitCoilsAtZero(BenchStack& s, std::chrono::seconds timeout) {
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < timeout) {
+    const auto c = s.latestCoils();
+    if (c && std::abs(c->current()[0]) < 0.02 && std::abs(c->current()[1]) < 0.02 && std::abs(c->current()[2]) < 0.02)
+      return true;
+    std::this_thread::sleep_for(20ms);
+  }
+  return false;
+}
+
 Vec3 positionNow(BenchStack& s) {
   auto t = s.latestTruth();
   if (!t) throw std::runtime_error("no ground truth");
@@ -193,14 +205,7 @@ TEST(ClosedLoop, LocalizationLostStopsMotion) {
   ASSERT_TRUE(c.has_value());
   ASSERT_GT(std::abs(c->current()[0]) + std::abs(c->current()[1]) + std::abs(c->current()[2]), 0.5) << s.logs();
   s.localization()->kill9();
-  bool zero = false;
-  const auto t0 = std::chrono::steady_clock::now();
-  while (std::chrono::steady_clock::now() - t0 < 8s && !zero) {
-    c = s.latestCoils();
-    zero = c && std::abs(c->current()[0]) < 0.02 && std::abs(c->current()[1]) < 0.02 && std::abs(c->current()[2]) < 0.02;
-    std::this_thread::sleep_for(20ms);
-  }
-  EXPECT_TRUE(zero) << "coils not at zero after localization loss\n" << s.logs();
+  EXPECT_TRUE(waitCoilsAtZero(s, 8s)) << "coils not at zero after localization loss\n" << s.logs();
   auto st = s.latestPlanner();
   ASSERT_TRUE(st.has_value());
   EXPECT_EQ(st->mode(), 3) << "planner should report stopped";
@@ -246,12 +251,5 @@ TEST(ClosedLoop, GoalWithoutHoldStopsOnArrival) {
   ASSERT_TRUE(stopped) << "planner did not stop at the goal\n" << s.logs();
   // Judged on ground truth: localization error (RMS ~30 um) adds to the tolerance.
   EXPECT_LT(distance_at_stop, tolerance + 60e-6);
-  bool zero = false;
-  const auto t1 = std::chrono::steady_clock::now();
-  while (std::chrono::steady_clock::now() - t1 < 8s && !zero) {
-    const auto c = s.latestCoils();
-    zero = c && std::abs(c->current()[0]) < 0.02 && std::abs(c->current()[1]) < 0.02 && std::abs(c->current()[2]) < 0.02;
-    std::this_thread::sleep_for(20ms);
-  }
-  EXPECT_TRUE(zero) << "coils not at zero after the goal was reached without hold\n" << s.logs();
+  EXPECT_TRUE(waitCoilsAtZero(s, 8s)) << "coils not at zero after the goal was reached without hold\n" << s.logs();
 }

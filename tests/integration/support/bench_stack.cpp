@@ -97,8 +97,11 @@ BenchStack::BenchStack(StackOptions options) : opt_(std::move(options)) {
                                             env, scratch_ + "/plant.log");
   drive_ = std::make_unique<ServiceProcess>(
       "drive",
+      // --realtime: SCHED_FIFO for the 1 kHz loop where permitted (else normal scheduling, logged). A starved
+      // drive holds its output and the swimmer stops being propelled: with the test machine's other work on the
+      // same two cores, that, not the code, decided the hover tests (docs/decisions.md "Tests").
       std::vector<std::string>{bin + "/rotamag-coil-drive", "--config", drive_yaml, "--coils",
-                               (config_dir / "coils.yaml").string()},
+                               (config_dir / "coils.yaml").string(), "--realtime"},
       env, scratch_ + "/drive.log");
   if (opt_.start_planner)
     planner_ = std::make_unique<ServiceProcess>(
