@@ -23,19 +23,7 @@ namespace {
 
 using rotamag::bench::testing::errorOf;
 
-template <class F>
-std::vector<GroundTruthSample> sampled(F p, double t0, double t1, double rate) {
-  std::vector<GroundTruthSample> out;
-  for (int k = 0;; ++k) {
-    const double t = t0 + k / rate;
-    if (t > t1 + 1e-12) break;
-    GroundTruthSample s;
-    s.t = t;
-    s.position = p(t);
-    out.push_back(s);
-  }
-  return out;
-}
+using rotamag::bench::testing::sampled;
 
 const char* kClosed = R"(
 segments:

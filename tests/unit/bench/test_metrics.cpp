@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "rotamag/bench/metrics.h"
+#include "scenario_test_util.h"
 #include "rotamag/bench/report.h"
 
 using namespace rotamag;
@@ -16,20 +17,7 @@ namespace {
 
 constexpr double kDeg = kPi / 180.0;
 
-// Position samples at `rate` Hz of p(t) over [t0, t1].
-template <class F>
-std::vector<GroundTruthSample> sampled(F p, double t0, double t1, double rate) {
-  std::vector<GroundTruthSample> out;
-  for (int k = 0;; ++k) {
-    const double t = t0 + k / rate;
-    if (t > t1 + 1e-12) break;
-    GroundTruthSample s;
-    s.t = t;
-    s.position = p(t);
-    out.push_back(s);
-  }
-  return out;
-}
+using rotamag::bench::testing::sampled;
 
 }  // namespace
 
