@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
   int domain = -1;
   double scale = 1.0;
   double viscosity_scale = 1.0;
-  bool check_only = false, no_colour = false;
+  bool check_only = false, no_colour = false, sim_clock = false;
   app.add_option("--compose", compose_path, "compose file")->capture_default_str();
   app.add_option("--out", out_dir, "output folder (ROTAMAG_OUT)")->capture_default_str();
   app.add_option("--domain", domain, "DDS domain id (default: a free-looking one in 100..199 from the PID)")->check(CLI::Range(0, 232));
@@ -58,6 +58,9 @@ int main(int argc, char** argv) {
                  "plant fluid viscosity x this, unknown to the planner: a copy of plant.yaml in --out (ROTAMAG_PLANT_CONFIG)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_flag("--sim-clock", sim_clock,
+               "simulated clock: every service follows the plant's model time in lock-step, as fast as the machine "
+               "allows, with the same physics as paced (ROTAMAG_CLOCK=sim; docs/decisions.md)");
   app.add_flag("--check", check_only, "validate the compose file, print the start order and exit");
   app.add_flag("--no-colour", no_colour, "no ANSI colours in the prefixed output");
   CLI11_PARSE(app, argc, argv);
@@ -133,6 +136,13 @@ int main(int argc, char** argv) {
       {"ROTAMAG_VISCOSITY_SCALE", text(viscosity_scale)},
       {"ROTAMAG_PLANT_CONFIG", vars["ROTAMAG_PLANT_CONFIG"]},
   };
+  if (sim_clock) {
+    // The plant steps only once these have joined (the optional localization joins before the planner starts).
+    options.environment["ROTAMAG_CLOCK"] = "sim";
+    options.environment["ROTAMAG_LOCKSTEP_WAIT"] = envOr("ROTAMAG_LOCKSTEP_WAIT", "coil-drive,field-planner,scenario");
+    note("simulated clock: lock-step on the plant's model time (waiting for " +
+         options.environment["ROTAMAG_LOCKSTEP_WAIT"] + ")");
+  }
   ::setenv("ROTAMAG_DOMAIN_ID", std::to_string(domain).c_str(), 1);
   signals::install();
   options.stop_signal = [] { return signals::received(); };

@@ -14,6 +14,7 @@ using Info = eprosima::fastdds::dds::SampleInfo;
 
 ScenarioNode::ScenarioNode(const std::string& device_id) : device_id_(device_id) {
   node_ = std::make_unique<dds::Node>("scenario");
+  clock_ = std::make_unique<dds::ServiceClock>(*node_);
   velocity_ = node_->makeWriter<msg::VelocityCommandPubSubType>(dds::topic::kVelocityCommand, "command");
   goal_ = node_->makeWriter<msg::PositionGoalPubSubType>(dds::topic::kPositionGoal, "command");
   control_ = node_->makeWriter<msg::DriveControlPubSubType>(dds::topic::kDriveControl, "command");
@@ -25,7 +26,7 @@ ScenarioNode::ScenarioNode(const std::string& device_id) : device_id_(device_id)
         if (!p.allFinite()) return;
         std::lock_guard<std::mutex> lock(mutex_);
         pose_ = p;
-        pose_arrival_ = std::chrono::steady_clock::now();
+        pose_arrival_ns_ = dds::nowNs();
         if (!recording_) return;
         PoseSample s;
         s.t = timeOf(m.header().stamp_ns());
@@ -185,7 +186,7 @@ bool ScenarioNode::goalMatched() const { return goal_->matched() > 0; }
 std::optional<std::pair<Vec3, double>> ScenarioNode::latestPose() const {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!pose_) return std::nullopt;
-  return std::make_pair(*pose_, std::chrono::duration<double>(std::chrono::steady_clock::now() - pose_arrival_).count());
+  return std::make_pair(*pose_, (dds::nowNs() - pose_arrival_ns_) * 1e-9);
 }
 
 int ScenarioNode::plannerMode() const {

@@ -13,6 +13,7 @@
 
 #include "rotamag/bench/recording.h"
 #include "rotamag/dds/node.h"
+#include "rotamag/dds/sim_clock.h"
 #include "rotamag/msg/coil.h"
 #include "rotamag/msg/device.h"
 
@@ -42,6 +43,8 @@ class ScenarioNode {
   Recording snapshot() const;
 
   dds::Node& node() { return *node_; }
+  Clock& clock() { return clock_->get(); }
+  void joinClock() { clock_->join(); }  // lock-step: the plant waits for the scenario's loop
 
  private:
   double timeOf(int64_t stamp_ns) const;
@@ -52,8 +55,9 @@ class ScenarioNode {
   mutable std::mutex mutex_;
   Recording rec_;
   std::unique_ptr<dds::Node> node_;
+  std::unique_ptr<dds::ServiceClock> clock_;  // after node_: goes first
   std::optional<Vec3> pose_;
-  std::chrono::steady_clock::time_point pose_arrival_{};
+  int64_t pose_arrival_ns_ = 0;  // process clock
   int planner_mode_ = -1;
   std::unique_ptr<dds::Writer<msg::VelocityCommand>> velocity_;
   std::unique_ptr<dds::Writer<msg::PositionGoal>> goal_;

@@ -144,15 +144,17 @@ int main(int argc, char** argv) {
     spdlog::warn("scenario: no reader of rotamag/drive/control; assuming the drive is enabled");
   }
 
-  // Fixed-rate loop on the steady clock; stamps on CLOCK_REALTIME like every other sample. Open-loop segments
+  // Fixed-rate loop on the process clock (wall, or model time on the simulated clock); stamps likewise. Open-loop segments
   // send their velocity every tick. A closed-loop segment sends one goal, relative to the latest localized
   // position, as soon as that position is fresh (hovering until then); without a pose for pose_timeout the
   // closed loop is skipped and the run ends after the last open-loop segment.
   constexpr double kFreshPose = 0.3;      // [s] the planner rejects goals on poses older than its timeout (0.5 s)
   constexpr double kConfirmAfter = 1.0;   // [s] after a goal, the planner should report position mode
+  node.joinClock();  // lock-step (simulated clock): the plant waits for every tick of this loop
+  rotamag::Clock& clk = node.clock();
   const int64_t start_ns = rotamag::dds::nowNs();
   node.startRecording(start_ns);
-  const auto t0 = std::chrono::steady_clock::now();
+  const int64_t t0 = clk.nowNs();
   const double period = 1.0 / sc.rate_hz;
   int last_segment = -1;
   bool interrupted = false;
@@ -203,7 +205,8 @@ int main(int argc, char** argv) {
       interrupted = true;
       break;
     }
-    std::this_thread::sleep_until(t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(t)));
+    while (!clk.sleepUntil(t0 + rotamag::secondsToNs(t)) && !rotamag::dds::shutdown::requested()) {
+    }
     const int seg = sc.segmentAt(t);
     const Segment& s = sc.segments[static_cast<size_t>(seg)];
     if (!origin) {

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "rotamag/dds/sim_clock.h"
 #include "rotamag/msg/coilPubSubTypes.h"
 #include "rotamag/msg/devicePubSubTypes.h"
 #include "rotamag/util/velocity_fit.h"
@@ -22,8 +23,12 @@ struct DdsSwimmerExperiment::Impl {
   std::mutex mutex;
   bool recording = false;
   std::vector<std::pair<double, Vec3>> samples;  // (t [s], position [m])
+  // On a simulated bench the experiment takes part in the lock-step: its 50 Hz setpoints come at model instants.
+  std::unique_ptr<dds::ServiceClock> clock;
 
   Impl(dds::Node& n, DdsExperimentSettings st) : node(n), s(std::move(st)) {
+    clock = std::make_unique<dds::ServiceClock>(node);
+    clock->join();
     setpoints = node.makeWriter<msg::RotatingFieldSetpointPubSubType>(dds::topic::kFieldSetpoint, "setpoint");
     if (s.use_poses) {
       poses = node.makeReader<msg::DevicePosePubSubType>(
@@ -47,7 +52,8 @@ struct DdsSwimmerExperiment::Impl {
 
   // Publishes the setpoint at 50 Hz for `seconds` (the drive's watchdog wants a steady stream).
   void hold(const Vec3& axis, double omega, double seconds) {
-    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    Clock& clk = clock->get();
+    const int64_t end = clk.nowNs() + secondsToNs(seconds);
     msg::RotatingFieldSetpoint sp;
     sp.device_id(s.device_id);
     msg::Vector3 a;
@@ -58,11 +64,14 @@ struct DdsSwimmerExperiment::Impl {
     sp.angular_velocity(omega);
     sp.magnitude(s.field_magnitude);
     sp.enable(true);
-    while (std::chrono::steady_clock::now() < end) {
+    int64_t next = clk.nowNs();
+    while (clk.nowNs() < end) {
       if (dds::shutdown::requested()) throw std::runtime_error("interrupted");
       sp.header().stamp_ns(0);
       setpoints->write(sp);
-      dds::shutdown::waitFor(std::chrono::milliseconds(20));
+      next += 20'000'000;
+      while (!clk.sleepUntil(next))
+        if (dds::shutdown::requested()) throw std::runtime_error("interrupted");
     }
   }
 

@@ -20,6 +20,7 @@
 #include "rotamag/config/coil_config.h"
 #include "rotamag/dds/msg_convert.h"
 #include "rotamag/dds/node.h"
+#include "rotamag/dds/sim_clock.h"
 #include "rotamag/msg/coilPubSubTypes.h"
 #include "rotamag/msg/devicePubSubTypes.h"
 #include "rotamag/msg/healthPubSubTypes.h"
@@ -76,6 +77,7 @@ std::string vec(const msg::Vector3& v, double scale, int prec = 3) {
 int runStatus(double duration, int count) {
   dds::shutdown::install();
   dds::Node node("rotamag-cli-status");
+  dds::ServiceClock clock(node);  // a follower on a simulated bench: --duration counts model time
   std::mutex m;
   std::map<std::string, msg::DeviceState> truth;
   std::map<std::string, msg::DevicePose> poses;
@@ -93,12 +95,15 @@ int runStatus(double duration, int count) {
   auto coils = node.makeReader<msg::CoilStatePubSubType>(dds::topic::kCoilState, "stream");
 
   const bool tty = isatty(STDOUT_FILENO);
-  const auto start = std::chrono::steady_clock::now();
+  Clock& clk = clock.get();
+  if (clock.sim() && !clock.sim()->waitStarted(std::chrono::seconds(10)))
+    std::cerr << "rotamag: no simulated clock tick yet (ROTAMAG_CLOCK=sim) - is the plant running?" << std::endl;
+  const int64_t start = clk.nowNs();
   static const char* kDriveModes[] = {"disabled", "idle", "running", "watchdog", "fault"};
   static const char* kHealthStates[] = {"starting", "ok", "degraded", "error", "stopping"};
   for (int i = 0; (count <= 0 || i < count) && !dds::shutdown::requested(); ++i) {
-    if (i > 0) dds::shutdown::waitFor(std::chrono::milliseconds(500));
-    if (duration > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > duration) break;
+    if (i > 0) clk.sleepUntil(clk.nowNs() + 500'000'000);
+    if (duration > 0 && (clk.nowNs() - start) * 1e-9 > duration) break;
     std::lock_guard<std::mutex> l(m);
     if (tty) std::cout << "\033[2J\033[H";
     std::cout << "rotamag status — domain " << node.domain() << "\n";

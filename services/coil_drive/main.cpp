@@ -10,6 +10,7 @@
 #include "dds_adapter.h"
 #include "rotamag/config/coil_config.h"
 #include "rotamag/dds/node.h"
+#include "rotamag/dds/sim_clock.h"
 #include "rotamag/drive/drive_config.h"
 #include "rotamag/drive/drive_controller.h"
 #include "rotamag/drive/loop_timing.h"
@@ -74,6 +75,7 @@ int run(int argc, char** argv) {
 
   rdds::shutdown::install();
   rdds::Node node("coil-drive");
+  rdds::ServiceClock clock(node);  // model time when ROTAMAG_CLOCK=sim (the plant's lock-step), else the wall
   std::unique_ptr<rdds::Writer<msg::CoilCommand>> command_writer;
   if (cfg.port == "sim") command_writer = node.makeWriter<msg::CoilCommandPubSubType>(rdds::topic::kCoilCommand, "stream");
   auto status_writer = node.makeWriter<msg::DriveStatusPubSubType>(rdds::topic::kDriveStatus, "stream");
@@ -102,6 +104,10 @@ int run(int argc, char** argv) {
         inbox.pushControl(m.enable(), m.reason().to_string());
       });
 
+  if (realtime && clock.simulated()) {
+    spdlog::info("[coil_drive] --realtime ignored on the simulated clock: the loop keeps model time exactly");
+    realtime = false;
+  }
   if (realtime) {
     std::string why;
     if (!tryRealtime(80, why)) {
@@ -113,11 +119,13 @@ int run(int argc, char** argv) {
     }
   }
 
-  spdlog::info("[coil_drive] port {}, {} Hz, watchdog {} s, max {} T at {} rad/s, mode {}", port->name(), cfg.rate_hz,
-               cfg.watchdog_timeout, cfg.max_field, cfg.max_omega, modeName(drive.mode()));
+  spdlog::info("[coil_drive] port {}, {} Hz, watchdog {} s, max {} T at {} rad/s, mode {}, {} clock", port->name(),
+               cfg.rate_hz, cfg.watchdog_timeout, cfg.max_field, cfg.max_omega, modeName(drive.mode()),
+               clock.simulated() ? "simulated (lock-step)" : "wall");
   node.setState(rdds::HealthState::kOk);
 
-  PeriodicLoop loop(cfg.rate_hz);
+  clock.join();  // lock-step: from here the plant waits for every tick of this loop
+  PeriodicLoop loop(cfg.rate_hz, &clock.get());
   const int status_every = std::max(1, static_cast<int>(std::lround(cfg.rate_hz / cfg.status_rate_hz)));
   std::vector<DriveInbox::Item> items;
   std::vector<DriveEvent> events;

@@ -15,6 +15,7 @@
 #include "rotamag/control/path_follower.h"
 #include "rotamag/dds/msg_convert.h"
 #include "rotamag/dds/node.h"
+#include "rotamag/dds/sim_clock.h"
 #include "rotamag/msg/coilPubSubTypes.h"
 #include "rotamag/msg/devicePubSubTypes.h"
 #include "rotamag/planner/planner_config.h"
@@ -44,6 +45,8 @@ int run(int argc, char** argv) {
   dds::shutdown::install();
   try {
     dds::Node node("field-planner");
+    dds::ServiceClock clock(node);  // model time when ROTAMAG_CLOCK=sim, else the wall: every time below reads it
+    Clock& clk = clock.get();
     std::mutex mutex;  // guards planners (DDS callbacks vs the loop)
     std::map<std::string, VelocityPlanner> planners;
     // Closed loop (position goals and paths) per device, on localized poses.
@@ -51,11 +54,11 @@ int run(int argc, char** argv) {
       PathFollower follower;
       bool has_pose = false;
       Vec3 position = Vec3::Zero();
-      std::chrono::steady_clock::time_point pose_time{};
+      int64_t pose_time_ns = 0;     // on the process clock
       int64_t frame_stamp_ns = 0;   // of the latest pose: carried into setpoints (end-to-end latency)
       bool position_mode = false;
       bool hold_last = true;        // of the current goal: false = stop commanding motion once arrived
-      std::chrono::steady_clock::time_point last_step{};  // of this device's planner (dt of the next step)
+      int64_t last_step_ns = 0;     // of this device's planner (dt of the next step)
     };
     std::map<std::string, Tracking> tracking;
     for (const auto& d : config.devices) {
@@ -67,7 +70,6 @@ int run(int argc, char** argv) {
     bool send_disable = false;
     // closed_loop.step_on_pose: a pose for a device in position mode wakes the loop for a control step at
     // once, so the setpoint reflects the newest frame without waiting up to 1/rate_hz (end-to-end latency).
-    std::condition_variable wake;
     bool pose_pending = false;
 
     auto setpoint_writer = node.makeWriter<msg::RotatingFieldSetpointPubSubType>(dds::topic::kFieldSetpoint, "setpoint");
@@ -105,12 +107,12 @@ int run(int argc, char** argv) {
           }
           it->second.has_pose = true;
           it->second.position = pos;
-          it->second.pose_time = std::chrono::steady_clock::now();
+          it->second.pose_time_ns = clk.nowNs();
           it->second.frame_stamp_ns = p.frame_stamp_ns();
           node.count("poses");
           if (config.step_on_pose && it->second.position_mode && it->first == config.active_device) {
             pose_pending = true;
-            wake.notify_one();
+            clk.wake();
           }
         });
     auto goal_reader = node.makeReader<msg::PositionGoalPubSubType>(
@@ -133,7 +135,7 @@ int run(int argc, char** argv) {
             node.count("goals_cancelled");
             return;
           }
-          const double age = std::chrono::duration<double>(std::chrono::steady_clock::now() - tr.pose_time).count();
+          const double age = (clk.nowNs() - tr.pose_time_ns) * 1e-9;
           if (!tr.has_pose || age > config.localization_timeout) {
             node.count("rejected_commands");
             node.reportError("position goal for '" + id + "' rejected: no localized pose (closed loop needs rotamag/device/pose)");
@@ -166,15 +168,23 @@ int run(int argc, char** argv) {
         });
 
     node.setState(dds::HealthState::kOk);
-    const auto period = std::chrono::nanoseconds(static_cast<int64_t>(1e9 / config.rate_hz));
-    const auto start = std::chrono::steady_clock::now();
-    for (auto& [id, t] : tracking) t.last_step = start;
-    auto next_tick = start + period;
+    clock.join();  // lock-step: the plant waits for this loop at every tick
+    const int64_t period = static_cast<int64_t>(1e9 / config.rate_hz);
+    const int64_t start = clk.nowNs();
+    for (auto& [id, t] : tracking) t.last_step_ns = start;
+    int64_t next_tick = start + period;
     while (!dds::shutdown::requested()) {
+      bool pending = false;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        pending = pose_pending;
+      }
+      // A pose arriving meanwhile wakes the clock (the wake is kept until this sleep), so none is missed.
+      if (!pending) clk.sleepUntil(next_tick);
+      if (dds::shutdown::requested()) break;
       std::unique_lock<std::mutex> lock(mutex);
-      wake.wait_until(lock, next_tick, [&] { return pose_pending || dds::shutdown::requested(); });
       pose_pending = false;
-      const auto now = std::chrono::steady_clock::now();
+      const int64_t now = clk.nowNs();
       const bool tick = now >= next_tick;  // the periodic step (status, velocity mode, timeouts)
       if (tick) next_tick = std::max(next_tick + period, now + period / 4);
 
@@ -182,11 +192,11 @@ int run(int argc, char** argv) {
         if (!tick && id != config.active_device) continue;  // a pose step serves the active device only
         const bool was_active = planner.output().active;
         Tracking& tr = tracking.at(id);
-        const double dt = std::chrono::duration<double>(now - tr.last_step).count();
-        tr.last_step = now;
+        const double dt = (now - tr.last_step_ns) * 1e-9;
+        tr.last_step_ns = now;
         Vec3 position_error = Vec3::Zero();
         if (tr.position_mode) {
-          const double age = std::chrono::duration<double>(now - tr.pose_time).count();
+          const double age = (now - tr.pose_time_ns) * 1e-9;
           if (age > config.localization_timeout) {
             // Loss of localization: stop commanding motion, drive to its safe state; resume only on a new command.
             tr.position_mode = false;

@@ -14,6 +14,7 @@
 
 #include "rotamag/config/coil_config.h"
 #include "rotamag/dds/node.h"
+#include "rotamag/dds/sim_clock.h"
 #include "rotamag/msg/cameraPubSubTypes.h"
 #include "rotamag/msg/devicePubSubTypes.h"
 #include "rotamag/vision/camera_messages.h"
@@ -32,9 +33,9 @@ class ErrorReporter {
  public:
   explicit ErrorReporter(rotamag::dds::Node& node) : node_(node) {}
   void report(const std::string& what) {
-    const auto now = std::chrono::steady_clock::now();
+    const int64_t now = rotamag::processClock().nowNs();
     std::lock_guard<std::mutex> lock(mutex_);
-    if (now - last_ < std::chrono::seconds(1)) {
+    if (now - last_ < 1'000'000'000) {
       node_.count("errors_suppressed");
       return;
     }
@@ -45,7 +46,7 @@ class ErrorReporter {
  private:
   rotamag::dds::Node& node_;
   std::mutex mutex_;
-  std::chrono::steady_clock::time_point last_{};
+  int64_t last_ = INT64_MIN / 2;
 };
 
 // Health counters follow the localizer's own.
@@ -94,6 +95,8 @@ int main(int argc, char** argv) {
   rotamag::dds::shutdown::install();
   try {
     rotamag::dds::Node node("localization");
+    rotamag::dds::ServiceClock clock(node);  // model time when ROTAMAG_CLOCK=sim, else the wall
+    rotamag::Clock& clk = clock.get();
     ErrorReporter errors(node);
     auto pose_writer = node.makeWriter<msg::DevicePosePubSubType>(rotamag::dds::topic::kDevicePose, "stream");
 
@@ -127,14 +130,16 @@ int main(int argc, char** argv) {
       spdlog::info("localization: {} video inputs at {:.1f} frames/s", video.size(), video.frameRate());
       std::vector<cv::Mat> frames;
       int64_t stamp = 0;
-      const auto period = std::chrono::nanoseconds(static_cast<int64_t>(1e9 / video.frameRate()));
-      auto next = std::chrono::steady_clock::now();
+      const int64_t period = static_cast<int64_t>(1e9 / video.frameRate());
+      clock.join();
+      int64_t next = clk.nowNs();
       while (!rotamag::dds::shutdown::requested() && video.read(frames, stamp)) {
         const int64_t arrival = rotamag::dds::nowNs();
         publish(localizer->process(stamp, frames), arrival);
         if (cfg.video_realtime) {
           next += period;
-          std::this_thread::sleep_until(next);
+          while (!clk.sleepUntil(next) && !rotamag::dds::shutdown::requested()) {
+          }
         }
       }
       spdlog::info("localization: video ended after {} frame sets", localizer->counters().frame_sets);
@@ -166,6 +171,7 @@ int main(int argc, char** argv) {
             if (!grouper.add(idx, f.header().stamp_ns(), f.width(), f.height(), f.encoding().to_string(),
                              f.data().data(), f.data().size(), arrival))
               node.count("late_frames");
+            clk.wake();  // the processing loop looks for a complete set
           });
       std::unique_ptr<rotamag::dds::Reader<msg::CameraCalibration>> calib_reader;
       if (cfg.use_calibration_topic) {
@@ -195,6 +201,7 @@ int main(int argc, char** argv) {
       FrameSet set;
       std::vector<FrameInput> inputs(cameras.size());
       uint64_t dropped_reported = 0;
+      clock.join();  // lock-step: the plant waits until each frame set is processed and its pose written
       while (!rotamag::dds::shutdown::requested()) {
         {
           std::lock_guard<std::mutex> lock(calib_mutex);
@@ -207,7 +214,11 @@ int main(int argc, char** argv) {
             node.count("calibration_updates");
           }
         }
-        if (!grouper.take(set, rotamag::dds::nowNs(), 20'000'000)) continue;
+        if (!grouper.take(set, clk.nowNs(), 0)) {
+          // Frames wake the clock; 20 ms decides the timeout of an incomplete set (grouping.timeout).
+          clk.sleepUntil(clk.nowNs() + 20'000'000);
+          continue;
+        }
         for (size_t i = 0; i < inputs.size(); ++i) inputs[i] = set.slots[i].input();
         publish(localizer->process(set.stamp_ns, inputs), set.first_arrival_ns);
         const uint64_t dropped = grouper.droppedSets();

@@ -11,6 +11,7 @@
 #include <exception>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "rotamag/msg/cameraPubSubTypes.h"
 #include "rotamag/vision/camera_messages.h"
@@ -85,6 +86,10 @@ bool CameraPublisher::onStep(long tick, const PlantSimulator& sim, int64_t stamp
   return true;
 }
 
+void CameraPublisher::waitIdle() const {
+  while (slot_.busy() && !camera_failed_.load()) std::this_thread::sleep_for(std::chrono::microseconds(100));
+}
+
 void CameraPublisher::cameraLoop() {
   // Below the integration loop's priority: when both want a core, the 1 ms step goes first and a late frame is
   // dropped instead (raising a thread's nice value needs no privilege; failure only costs that preference).
@@ -111,6 +116,7 @@ void CameraPublisher::cameraLoop() {
     }
   } catch (const std::exception& e) {
     // The slot stays busy: every later frame is dropped and counted; integration goes on.
+    camera_failed_.store(true);
     node_.setState(dds::HealthState::kDegraded);
     node_.reportError(std::string("plant cameras stopped: ") + e.what());
   }

@@ -38,6 +38,10 @@ class CameraPublisher {
   // Allocation-free, never waits for rendering.
   bool onStep(long tick, const PlantSimulator& sim, int64_t stamp_ns);
 
+  // Blocks until the camera thread has rendered and written the frame handed over last (simulated clock: every
+  // frame of an instant is out before the plant's tick for it; nothing is dropped).
+  void waitIdle() const;
+
   int cameraCount() const { return static_cast<int>(cameras_.size()); }
   double frameRate() const { return schedule_.frameRate(); }
   uint64_t framesPublished() const { return published_.load(); }  // camera images written
@@ -70,6 +74,7 @@ class CameraPublisher {
   double busy_ms_max_ = 0.0;
   std::atomic<uint64_t> published_{0};
   std::atomic<uint64_t> dropped_{0};
+  std::atomic<bool> camera_failed_{false};
   uint64_t reported_ = 0;  // published_ already counted on the Node (integration thread)
   std::thread thread_;
 };

@@ -12,7 +12,9 @@
 #include <sstream>
 
 #include "camera_publisher.h"
+#include "rotamag/clock/clock.h"
 #include "rotamag/dds/msg_convert.h"
+#include "rotamag/dds/sim_clock.h"
 #include "rotamag/msg/coilPubSubTypes.h"
 #include "rotamag/msg/devicePubSubTypes.h"
 
@@ -22,11 +24,7 @@ namespace {
 constexpr int64_t kErrorReportIntervalNs = 1'000'000'000;  // reportError at most once a second
 constexpr double kResyncLag = 0.1;  // [s] behind the wall clock by more than this: drop the lag, count a resync
 
-int64_t monotonicNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+using rotamag::monotonicNs;
 
 void sleepUntil(int64_t deadline_ns) {
   timespec ts{};
@@ -133,6 +131,10 @@ void PlantDdsService::onCommand(const msg::CoilCommand& c) {
   }
   p.enabled = c.enabled();
   std::lock_guard<std::mutex> lock(mutex_);
+  if (queue_by_stamp_) {
+    queued_.emplace_back(c.header().stamp_ns(), p);  // applied at its own model instant
+    return;
+  }
   pending_ = p;  // latest sample wins
 }
 
@@ -144,6 +146,23 @@ void PlantDdsService::applyPending() {
   }
   if (!p) return;
   // The command applies from the present model time: i_ref = current + rate (t - t_now), for <= 5 ms.
+  sim_.setCommand(p->current, p->rate, p->enabled);
+  node_.count("commands_applied");
+}
+
+void PlantDdsService::applyQueued(int64_t stamp_ns) {
+  std::optional<PendingCommand> p;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::size_t used = 0;
+    for (std::size_t i = 0; i < queued_.size(); ++i)
+      if (queued_[i].first <= stamp_ns) {
+        p = queued_[i].second;  // arrival order = stamp order from one drive; the latest due wins
+        used = i + 1;
+      }
+    queued_.erase(queued_.begin(), queued_.begin() + static_cast<std::ptrdiff_t>(used));
+  }
+  if (!p) return;
   sim_.setCommand(p->current, p->rate, p->enabled);
   node_.count("commands_applied");
 }
@@ -185,7 +204,25 @@ void PlantDdsService::publishTruth() {
   }
 }
 
+void PlantDdsService::stepAndPublish(long tick, int publish_every, bool await_cameras) {
+  sim_.step();
+  const bool frame_instant = cameras_ != nullptr && cameras_->onStep(tick, sim_, clock_.stampNs(sim_.time()));
+  if (frame_instant && await_cameras) cameras_->waitIdle();
+  if (tick % publish_every == 0) {
+    publish();
+  } else if (frame_instant) {
+    publishTruth();  // so every frame has a ground-truth sample of the same instant and stamp
+  }
+}
+
+int PlantDdsService::failed(const std::exception& e) {
+  node_.setState(dds::HealthState::kError);
+  node_.reportError(std::string("plant model failed: ") + e.what());
+  return 1;
+}
+
 int PlantDdsService::run(const PlantRunOptions& options) {
+  if (node_.lockstep()) return runLockstep(options);
   const double step = model_.config().integration.step;
   const int64_t step_ns = static_cast<int64_t>(std::llround(step * 1e9));
   const int publish_every =
@@ -203,7 +240,7 @@ int PlantDdsService::run(const PlantRunOptions& options) {
   node_.setState(dds::HealthState::kOk);
   int64_t deadline = monotonicNs();
   const int64_t wall_start = deadline;
-  clock_.start(dds::nowNs(), sim_.time());
+  clock_.start(rotamag::wallNs(), sim_.time());
   publish();  // the initial state, so late joiners see the plant at once
   if (cameras_) cameras_->onStep(0, sim_, clock_.stampNs(sim_.time()));  // frame 0: the initial state
   long tick = 0;
@@ -213,14 +250,7 @@ int PlantDdsService::run(const PlantRunOptions& options) {
     while (!dds::shutdown::requested()) {
       if (options.duration > 0 && sim_.time() >= options.duration - 0.5 * step) break;
       applyPending();
-      sim_.step();
-      ++tick;
-      const bool frame_instant = cameras_ != nullptr && cameras_->onStep(tick, sim_, clock_.stampNs(sim_.time()));
-      if (tick % publish_every == 0) {
-        publish();
-      } else if (frame_instant) {
-        publishTruth();  // so every frame has a ground-truth sample of the same instant and stamp
-      }
+      stepAndPublish(++tick, publish_every, false);
       if (!options.realtime) continue;
       deadline += step_ns;
       const int64_t now = monotonicNs();
@@ -240,9 +270,7 @@ int PlantDdsService::run(const PlantRunOptions& options) {
       }
     }
   } catch (const std::exception& e) {
-    node_.setState(dds::HealthState::kError);
-    node_.reportError(std::string("plant model failed: ") + e.what());
-    exit_code = 1;
+    exit_code = failed(e);
   }
   publish();
   const double wall = (monotonicNs() - wall_start) * 1e-9;
@@ -252,6 +280,70 @@ int PlantDdsService::run(const PlantRunOptions& options) {
                wall > 0 ? sim_.time() / wall : 0.0, overruns, st.cvode_steps, st.rhs_evaluations, st.reinits);
   if (cameras_)
     spdlog::info("plant: {} camera frames published, {} dropped (camera thread busy)", cameras_->framesPublished(),
+                 cameras_->framesDropped());
+  if (exit_code == 0) node_.setState(dds::HealthState::kStopping);
+  return exit_code;
+}
+
+int PlantDdsService::runLockstep(const PlantRunOptions& options) {
+  const double step = model_.config().integration.step;
+  const int publish_every =
+      std::max(1, static_cast<int>(std::lround(1.0 / (step * model_.config().publish.state_rate))));
+  std::string wait;
+  for (const auto& n : options.lockstep_wait) wait += (wait.empty() ? "" : ", ") + n;
+  const int quantum = std::max(1, static_cast<int>(std::lround(options.lockstep_quantum / step)));
+  spdlog::info("plant: simulated clock (lock-step, a tick every {} ms = {} steps); waiting for [{}] before the first "
+               "step", quantum * step * 1e3, quantum, wait);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    queue_by_stamp_ = true;
+    queued_.reserve(256);
+  }
+  dds::SimClockMaster master(node_, dds::SimClockMaster::Options{options.lockstep_wait, options.lockstep_hold,
+                                                                 options.lockstep_drop_after});
+  node_.setState(dds::HealthState::kOk);
+  clock_.start(rotamag::wallNs(), sim_.time());  // the stamp axis: model time 0 at the wall time of the start
+  publish();
+  if (cameras_) {
+    cameras_->onStep(0, sim_, clock_.stampNs(sim_.time()));
+    cameras_->waitIdle();
+  }
+  const int64_t wall_start = monotonicNs();
+  long tick = 0;
+  int exit_code = 0;
+  bool started = false;
+  try {
+    // Tick: model time t is reached and all of its outputs are written; the participants act at t and answer.
+    // The grant: participants act at every instant up to the last step start of this quantum.
+    while (master.advance(clock_.stampNs(sim_.time()), clock_.stampNs(sim_.time() + (quantum - 1) * step))) {
+      if (!started) {
+        started = true;
+        spdlog::info("plant: lock-step participants: {}", [&] {
+          std::string s;
+          for (const auto& n : master.participants()) s += (s.empty() ? "" : ", ") + n;
+          return s;
+        }());
+      }
+      if (dds::shutdown::requested()) break;
+      if (options.duration > 0 && sim_.time() >= options.duration - 0.5 * step) break;
+      for (int k = 0; k < quantum; ++k) {
+        // The command in force from this step's start (half a step of slack for the stamps' rounding).
+        applyQueued(clock_.stampNs(sim_.time() + 0.5 * step));
+        stepAndPublish(++tick, publish_every, true);  // every frame of an instant is written before the tick
+      }
+    }
+  } catch (const std::exception& e) {
+    exit_code = failed(e);
+  }
+  publish();
+  const double wall = (monotonicNs() - wall_start) * 1e-9;
+  const SimulatorStats& st = sim_.stats();
+  spdlog::info("plant: stopped at t = {:.3f} s after {:.3f} s wall ({:.2f} simulated s per wall s), {} ticks, "
+               "{:.1f} s stalled; {} CVODE steps, {} RHS evaluations", sim_.time(), wall,
+               wall > 0 ? sim_.time() / wall : 0.0, master.ticks(), master.stalledSeconds(), st.cvode_steps,
+               st.rhs_evaluations);
+  if (cameras_)
+    spdlog::info("plant: {} camera frames published, {} dropped", cameras_->framesPublished(),
                  cameras_->framesDropped());
   if (exit_code == 0) node_.setState(dds::HealthState::kStopping);
   return exit_code;

@@ -8,10 +8,12 @@
 // Every output of model time t is stamped ModelClock::stampNs(t), so a camera frame and the ground truth of the
 // same instant carry the same header.stamp_ns. The model itself (rotamag_plant) knows nothing of DDS.
 #include <cstdint>
+#include <exception>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "rotamag/dds/node.h"
 #include "rotamag/msg/coil.h"
@@ -26,6 +28,14 @@ class CameraPublisher;
 struct PlantRunOptions {
   double duration = 0.0;  // model seconds; 0 = until SIGINT/SIGTERM
   bool realtime = true;   // pace model time to the wall clock (CLOCK_MONOTONIC, absolute deadlines)
+  // Simulated clock (the node is in lock-step, ROTAMAG_CLOCK=sim): the plant is the clock master and steps only
+  // when every participant has answered the tick (docs/decisions.md "Simulated clock"). `realtime` is ignored.
+  std::vector<std::string> lockstep_wait;                            // must join before the first step
+  std::vector<std::string> lockstep_hold{"coil-drive", "motor-drive"};  // their silence stalls the clock
+  double lockstep_drop_after = 2.0;                                  // [s wall] others are dropped
+  // Model time per tick (a multiple of the integration step): participants run everything due within it at once
+  // (the drive its 1 kHz ticks, stamped at their own instants; the plant applies each command at its stamp).
+  double lockstep_quantum = 0.005;                                   // [s]
 };
 
 class PlantDdsService {
@@ -36,6 +46,7 @@ class PlantDdsService {
 
   // Runs until the duration has elapsed or shutdown is requested. Returns the process exit code.
   int run(const PlantRunOptions& options);
+  int runLockstep(const PlantRunOptions& options);
 
   // Why a command is rejected ("" = valid): non-finite values, |current| above the channel's peak current,
   // |rate| above ten times what the amplifier could slew into its coil (10 V_supply / L).
@@ -50,6 +61,11 @@ class PlantDdsService {
 
   void onCommand(const msg::CoilCommand& command);  // DDS thread
   void applyPending();
+  void applyQueued(int64_t stamp_ns);  // simulated clock: the latest queued command stamped at or before stamp_ns
+  // One integration step to model tick `tick`, then its outputs: a camera frame at frame instants (awaited when
+  // await_cameras), coil state and ground truth every publish_every ticks, ground truth with every frame.
+  void stepAndPublish(long tick, int publish_every, bool await_cameras);
+  int failed(const std::exception& e);  // reports a model failure; the exit code
   void publish();       // coil state and ground truth
   void publishTruth();  // ground truth only
 
@@ -66,6 +82,8 @@ class PlantDdsService {
 
   std::mutex mutex_;                       // guards pending_ and the error rate limiter
   std::optional<PendingCommand> pending_;
+  bool queue_by_stamp_ = false;                                // simulated clock
+  std::vector<std::pair<int64_t, PendingCommand>> queued_;     // (stamp, command) in arrival order
   int64_t last_error_report_ns_ = 0;
   uint64_t suppressed_errors_ = 0;
 };

@@ -138,6 +138,7 @@ struct Trace {
 
 int runBench(const Options& opt, pid_t ping_child) {
   testing::StackOptions so;
+  so.sim_clock = false;  // latency is a wall-clock measurement: the paced stack
   so.name = "bench_e2e_latency";
   so.start_localization = true;
   so.camera_frame_rate = opt.fps;

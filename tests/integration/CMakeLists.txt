@@ -41,6 +41,17 @@ if(TARGET rotamag-localization)
   endforeach()
 endif()
 
+# The simulated clock: determinism, paced vs simulated physics, a stalled drive stalls the clock.
+if(TARGET rotamag-localization)
+  add_executable(integration_sim_clock sim_clock_test.cpp)
+  target_link_libraries(integration_sim_clock PRIVATE rotamag_test_support GTest::gtest_main)
+  add_dependencies(integration_sim_clock rotamag-plant-sim rotamag-coil-drive rotamag-field-planner rotamag-localization)
+  foreach(t SimulatedClock.RepeatedRunsAreIdentical SimulatedClock.PacedAndSimulatedGiveTheSamePhysics
+            SimulatedClock.StalledDriveStallsTheClock)
+    rotamag_integration_test(integration_sim_clock ${t})
+  endforeach()
+endif()
+
 # Process hygiene of the test support: data-sharing files of SIGKILLed services, services dying with the test.
 add_executable(integration_process_hygiene process_hygiene_test.cpp)
 target_link_libraries(integration_process_hygiene PRIVATE rotamag_test_support GTest::gtest_main)
@@ -50,16 +61,23 @@ foreach(t ProcessHygiene.OnlyUnusedFilesOfTheKilledProcessAreRemoved ProcessHygi
   rotamag_integration_test(integration_process_hygiene ${t})
 endforeach()
 
-# Tests that judge the physics of a paced, real-time stack (hover drift, velocity, tracking within tens of µm)
-# take turns: three such stacks (plant + 1 kHz drive + planner, with camera rendering and localization for the
-# closed loop) on two cores starve each other's loops (a late drive tick is a field error the swimmer feels),
-# which measures the machine, not the code. Short and timing-tolerant tests still run beside them.
-set(ROTAMAG_PACED_TESTS integration_helmholtz.HelmholtzBench.HorizontalVelocityMatchesCommand
-    integration_helmholtz.HelmholtzBench.HoverHoldsAltitude integration_helmholtz.HelmholtzBench.ThirtyDegreesDownGoesDown)
+# The physics tests run on the simulated clock (StackOptions::sim_clock, docs/decisions.md): lock-step makes their
+# results independent of the machine's load, and two stacks may run at once (measured: both closed-loop +-15 %
+# tests side by side, 100 s each, the same figures as alone). A simulated stack is CPU-bound by design, though, so
+# on two cores two of them finish no sooner than one after the other: the stacks take turns (RESOURCE_LOCK stack)
+# beside the unit tests, which keeps each stack's wall time short and the suite's tail predictable. The
+# paced-vs-simulated comparison also flies a paced stack, which must not share the cores with another stack; a
+# high COST starts that longest test first.
+set(ROTAMAG_STACK_TESTS
+    integration_helmholtz.HelmholtzBench.HorizontalVelocityMatchesCommand integration_helmholtz.HelmholtzBench.HoverHoldsAltitude
+    integration_helmholtz.HelmholtzBench.ThirtyDegreesDownGoesDown integration_helmholtz.HelmholtzBench.PlannerKilledDriveRampsToZero
+    integration_helmholtz.HelmholtzBench.BadSetpointRejected)
 if(TARGET rotamag-localization)
-  list(APPEND ROTAMAG_PACED_TESTS integration_closed_loop.ClosedLoop.LocalizationMatchesGroundTruth
+  list(APPEND ROTAMAG_STACK_TESTS integration_closed_loop.ClosedLoop.LocalizationMatchesGroundTruth
        integration_closed_loop.ClosedLoop.ViscosityFifteenPercentHigh integration_closed_loop.ClosedLoop.ViscosityFifteenPercentLow
-       integration_closed_loop.ClosedLoop.GoalWithoutHoldStopsOnArrival integration_closed_loop.ClosedLoop.LocalizationLostStopsMotion)
+       integration_closed_loop.ClosedLoop.GoalWithoutHoldStopsOnArrival integration_closed_loop.ClosedLoop.LocalizationLostStopsMotion
+       integration_sim_clock.SimulatedClock.RepeatedRunsAreIdentical integration_sim_clock.SimulatedClock.StalledDriveStallsTheClock
+       integration_sim_clock.SimulatedClock.PacedAndSimulatedGiveTheSamePhysics)
+  set_tests_properties(integration_sim_clock.SimulatedClock.PacedAndSimulatedGiveTheSamePhysics PROPERTIES COST 1000)
 endif()
-# A high COST starts this serial chain first (it is the suite's critical path).
-set_tests_properties(${ROTAMAG_PACED_TESTS} PROPERTIES RESOURCE_LOCK paced_stack COST 1000)
+set_tests_properties(${ROTAMAG_STACK_TESTS} PROPERTIES RESOURCE_LOCK stack)

@@ -46,24 +46,24 @@ LegResult evaluateLeg(const std::vector<TimedPosition>& rec, const Vec3& a, cons
 void sendPathAccepted(BenchStack& s, const std::vector<std::pair<Vec3, double>>& path) {
   for (int attempt = 0; attempt < 8; ++attempt) {
     s.sendPath(path);
-    const auto t0 = std::chrono::steady_clock::now();
-    while (std::chrono::steady_clock::now() - t0 < 1s) {
+    const double t0 = s.now();
+    while (s.now() - t0 < 1.0) {
       auto st = s.latestPlanner();
       if (st && st->mode() == 2) return;
-      std::this_thread::sleep_for(20ms);
+      s.advance(0.02);
     }
   }
   throw std::runtime_error("planner never accepted the path\n" + s.logs());
 }
 
 // Bounded wait until every coil current is below 20 mA (the drive's safe state reached the plant).
-bool waitCoilsAtZero(BenchStack& s, std::chrono::seconds timeout) {
-  const auto t0 = std::chrono::steady_clock::now();
-  while (std::chrono::steady_clock::now() - t0 < timeout) {
+bool waitCoilsAtZero(BenchStack& s, double timeout) {
+  const double t0 = s.now();
+  while (s.now() - t0 < timeout) {
     const auto c = s.latestCoils();
     if (c && std::abs(c->current()[0]) < 0.02 && std::abs(c->current()[1]) < 0.02 && std::abs(c->current()[2]) < 0.02)
       return true;
-    std::this_thread::sleep_for(20ms);
+    s.advance(0.02);
   }
   return false;
 }
@@ -84,10 +84,10 @@ void runClosedLoop(double viscosity_scale, const std::string& name) {
   // Hover in open loop while the localization settles, then a goal at the current position, held within
   // +-50 um.
   s.sendVelocity(Vec3::Zero());
-  std::this_thread::sleep_for(3s);
+  s.advance(3);
   const Vec3 p0 = positionNow(s);
   sendPathAccepted(s, {{p0, 0.0}});
-  std::this_thread::sleep_for(12s);  // let the integral learn the model error
+  s.advance(12);  // let the integral learn the model error
   const auto hold = s.record(15.0);
   ASSERT_GT(hold.size(), 1000u) << s.logs();
   double worst = 0;
@@ -150,9 +150,9 @@ TEST(ClosedLoop, LocalizationMatchesGroundTruth) {
   BenchStack s(o);
   s.waitReady(30.0);
   s.sendVelocity(Vec3::Zero());
-  std::this_thread::sleep_for(3s);
+  s.advance(3);
   s.sendVelocity(Vec3(0.2e-3, 0.1e-3, 0.05e-3));
-  std::this_thread::sleep_for(2s);
+  s.advance(2);
   auto [truth, poses] = s.recordWithPoses(12.0);
   ASSERT_GT(poses.size(), 200u) << "expected ~30 poses/s\n" << s.logs();
   ASSERT_GT(truth.size(), 1000u);
@@ -188,9 +188,9 @@ TEST(ClosedLoop, LocalizationLostStopsMotion) {
   BenchStack s(o);
   s.waitReady(30.0);
   s.sendVelocity(Vec3::Zero());
-  std::this_thread::sleep_for(2s);
+  s.advance(2);
   sendPathAccepted(s, {{positionNow(s), 0.0}});
-  std::this_thread::sleep_for(3s);
+  s.advance(3);
   // Provenance for the end-to-end latency: in closed loop every coil command names the camera frame behind
   // the setpoint in force, a frame the localization published a pose for, taken moments ago.
   const auto cmd = s.latestCommand();
@@ -205,7 +205,7 @@ TEST(ClosedLoop, LocalizationLostStopsMotion) {
   ASSERT_TRUE(c.has_value());
   ASSERT_GT(std::abs(c->current()[0]) + std::abs(c->current()[1]) + std::abs(c->current()[2]), 0.5) << s.logs();
   s.localization()->kill9();
-  EXPECT_TRUE(waitCoilsAtZero(s, 8s)) << "coils not at zero after localization loss\n" << s.logs();
+  EXPECT_TRUE(waitCoilsAtZero(s, 8.0)) << "coils not at zero after localization loss\n" << s.logs();
   auto st = s.latestPlanner();
   ASSERT_TRUE(st.has_value());
   EXPECT_EQ(st->mode(), 3) << "planner should report stopped";
@@ -214,7 +214,7 @@ TEST(ClosedLoop, LocalizationLostStopsMotion) {
     reported = reported || h.last_error().to_string().find("localization lost") != std::string::npos;
   EXPECT_TRUE(reported);
   // Stays stopped without a new command.
-  std::this_thread::sleep_for(1500ms);
+  s.advance(1.5);
   c = s.latestCoils();
   EXPECT_TRUE(c && std::abs(c->current()[0]) < 0.02 && std::abs(c->current()[2]) < 0.02);
 }
@@ -227,29 +227,29 @@ TEST(ClosedLoop, GoalWithoutHoldStopsOnArrival) {
   BenchStack s(o);
   s.waitReady(30.0);
   s.sendVelocity(Vec3::Zero());
-  std::this_thread::sleep_for(2s);
+  s.advance(2);
   const Vec3 start = positionNow(s);
   const Vec3 goal = start + Vec3(0.4e-3, 0, 0);
   const double tolerance = 60e-6;
   s.sendPath({{goal, 0.2e-3}}, tolerance, false);
   bool moving = false, stopped = false;
   double distance_at_stop = 1;
-  const auto t0 = std::chrono::steady_clock::now();
-  while (std::chrono::steady_clock::now() - t0 < 40s && !stopped) {
+  const double t0 = s.now();
+  while (s.now() - t0 < 40.0 && !stopped) {
     const auto st = s.latestPlanner();
     moving = moving || (st && st->mode() == 2);
     if (moving && st && st->mode() == 3) {
       stopped = true;
       distance_at_stop = (positionNow(s) - goal).norm();
     }
-    std::this_thread::sleep_for(20ms);
+    s.advance(0.02);
   }
   std::printf("goal without hold: stopped %.2f s after the goal, %.1f um from it (tolerance %.0f um), travelled %.1f um\n",
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), distance_at_stop * 1e6,
+              s.now() - t0, distance_at_stop * 1e6,
               tolerance * 1e6, (positionNow(s) - start).norm() * 1e6);
   ASSERT_TRUE(moving) << "planner never took the goal\n" << s.logs();
   ASSERT_TRUE(stopped) << "planner did not stop at the goal\n" << s.logs();
   // Judged on ground truth: localization error (RMS ~30 um) adds to the tolerance.
   EXPECT_LT(distance_at_stop, tolerance + 60e-6);
-  EXPECT_TRUE(waitCoilsAtZero(s, 8s)) << "coils not at zero after the goal was reached without hold\n" << s.logs();
+  EXPECT_TRUE(waitCoilsAtZero(s, 8.0)) << "coils not at zero after the goal was reached without hold\n" << s.logs();
 }

@@ -25,10 +25,10 @@ double maxAbsCurrent(const msg::CoilState& c) {
 // Largest |current| seen on any channel over `seconds` (a rotating field's amplitude envelope).
 double currentEnvelope(BenchStack& s, double seconds) {
   double m = 0;
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (std::chrono::steady_clock::now() < end) {
+  const double end = s.now() + seconds;
+  while (s.now() < end) {
     if (auto c = s.latestCoils()) m = std::max(m, maxAbsCurrent(*c));
-    std::this_thread::sleep_for(5ms);
+    s.advance(0.005);
   }
   return m;
 }
@@ -42,10 +42,10 @@ TEST(HelmholtzBench, HorizontalVelocityMatchesCommand) {
   BenchStack s(o);
   s.waitReady();
   s.sendVelocity(Vec3::Zero());
-  std::this_thread::sleep_for(5s);
+  s.advance(5);
   const Vec3 v_cmd(0.35e-3, 0, 0);
   s.sendVelocity(v_cmd);
-  std::this_thread::sleep_for(10s);  // acceleration cap ramp (3.5 s at 1e-4 m/s^2) + transients
+  s.advance(10);  // acceleration cap ramp (3.5 s at 1e-4 m/s^2) + transients
   const auto rec = s.record(15.0);
   ASSERT_GT(rec.size(), 500u) << s.logs();
   const Vec3 v = fitVelocity(rec);
@@ -61,7 +61,7 @@ TEST(HelmholtzBench, HoverHoldsAltitude) {
   BenchStack s({"hover"});
   s.waitReady();
   s.sendVelocity(Vec3::Zero());
-  std::this_thread::sleep_for(6s);
+  s.advance(6);
   const auto rec = s.record(30.0);
   ASSERT_GT(rec.size(), 1000u) << s.logs();
   double zmin = rec.front().p.z(), zmax = zmin;
@@ -84,11 +84,11 @@ TEST(HelmholtzBench, ThirtyDegreesDownGoesDown) {
   BenchStack s({"thirty_down"});
   s.waitReady();
   s.sendVelocity(Vec3::Zero());
-  std::this_thread::sleep_for(4s);
+  s.advance(4);
   const double a = 30.0 * kPi / 180.0;
   const Vec3 v_cmd = 0.1e-3 * Vec3(std::cos(a), 0, -std::sin(a));
   s.sendVelocity(v_cmd);
-  std::this_thread::sleep_for(6s);
+  s.advance(6);
   const Vec3 v = fitVelocity(s.record(10.0));
   EXPECT_LT(v.z(), -0.5 * 0.1e-3 * std::sin(a)) << "achieved " << v.transpose() * 1e3 << " mm/s";
   EXPECT_GT(v.x(), 0.5 * 0.1e-3 * std::cos(a)) << "achieved " << v.transpose() * 1e3 << " mm/s";
@@ -104,18 +104,27 @@ TEST(HelmholtzBench, PlannerKilledDriveRampsToZero) {
   s.sendVelocity(Vec3::Zero());
   ASSERT_GT(currentEnvelope(s, 3.0), 1.0) << "coils never ran\n" << s.logs();
   s.planner()->kill9();
-  const auto killed = std::chrono::steady_clock::now();
-  // Bounded wait: timeout + ramp + generous scheduling slack on 2 loaded cores.
+  const double killed = s.now();
+  // Bounded wait: timeout + ramp (+ generous scheduling slack when paced on 2 loaded cores).
   bool zero = false;
-  while (std::chrono::steady_clock::now() - killed < 6s) {
+  while (s.now() - killed < 6.0) {
     auto c = s.latestCoils();
     if (c && maxAbsCurrent(*c) < 0.02) {
       zero = true;
       break;
     }
-    std::this_thread::sleep_for(10ms);
+    s.advance(0.01);
   }
   ASSERT_TRUE(zero) << s.logs();
+  const double to_zero = s.now() - killed;
+  std::printf("planner killed: coils at zero %.3f s after the kill (%s time; watchdog %.1f s + ramp)\n", to_zero,
+              s.simulated() ? "model" : "wall", o.drive_watchdog_timeout);
+  // In model time the watchdog is exact: the last setpoint's age reaches the timeout, then the 0.05 T/s ramp
+  // (8 mT in 0.16 s) and the coils' decay. The lock-step waits for the killed planner only until it is dropped.
+  if (s.simulated()) {
+    EXPECT_GT(to_zero, o.drive_watchdog_timeout - 0.05);
+    EXPECT_LT(to_zero, o.drive_watchdog_timeout + 0.4);
+  }
   // And it stays at zero.
   EXPECT_LT(currentEnvelope(s, 1.0), 0.02);
   auto d = s.latestDrive();
@@ -130,17 +139,16 @@ TEST(HelmholtzBench, BadSetpointRejected) {
   o.drive_watchdog_timeout = 3.0;
   BenchStack s(o);
   s.waitReady();
-  std::atomic<bool> streaming{true};
-  std::thread feeder([&] {
-    while (streaming) {
-      s.sendSetpoint(Vec3::UnitZ(), 10.0, 0.005);
-      std::this_thread::sleep_for(20ms);
+  // A valid setpoint every 20 ms for 2 s, then the envelope measured while it still streams.
+  double before = 0;
+  for (int k = 0; k < 150; ++k) {
+    s.sendSetpoint(Vec3::UnitZ(), 10.0, 0.005);
+    if (k < 100) {
+      s.advance(0.02);
+    } else {
+      before = std::max(before, currentEnvelope(s, 0.02));
     }
-  });
-  std::this_thread::sleep_for(2s);
-  const double before = currentEnvelope(s, 1.0);
-  streaming = false;
-  feeder.join();
+  }
   ASSERT_GT(before, 1.0) << s.logs();
   const auto d0 = s.latestDrive();
   ASSERT_TRUE(d0.has_value());
@@ -149,7 +157,7 @@ TEST(HelmholtzBench, BadSetpointRejected) {
   s.sendSetpoint(Vec3::UnitX(), 10.0, 1.0);      // 1 T: absurd magnitude
   s.sendSetpoint(Vec3::UnitX(), -5.0, 0.005);    // negative rotation speed
   s.sendSetpoint(Vec3::Zero(), 10.0, 0.005);     // no axis
-  std::this_thread::sleep_for(300ms);
+  s.advance(0.3);
   const double after = currentEnvelope(s, 1.0);
   EXPECT_NEAR(after, before, 0.03 * before) << "current envelope changed";
   const auto d1 = s.latestDrive();

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "rotamag/clock/clock.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include "model_calibration.h"
@@ -33,6 +35,11 @@ void writeYaml(const YAML::Node& n, const std::string& path) {
 using dds::toMsg;
 
 }  // namespace
+
+bool StackOptions::defaultSimClock() {
+  const char* v = std::getenv("ROTAMAG_TEST_CLOCK");
+  return v == nullptr || std::string(v) != "wall";
+}
 
 BenchStack::BenchStack(StackOptions options) : opt_(std::move(options)) {
   scratch_ = scratchDir(opt_.name);
@@ -91,10 +98,20 @@ BenchStack::BenchStack(StackOptions options) : opt_(std::move(options)) {
     writeYaml(loc, localization_yaml);
   }
 
-  const auto env = ddsEnvironment();
+  auto env = ddsEnvironment();
   const std::string bin = binDir();
-  plant_ = std::make_unique<ServiceProcess>("plant", std::vector<std::string>{bin + "/rotamag-plant-sim", "--config", plant_yaml},
-                                            env, scratch_ + "/plant.log");
+  std::vector<std::string> plant_argv{bin + "/rotamag-plant-sim", "--config", plant_yaml};
+  if (opt_.sim_clock) {
+    env["ROTAMAG_CLOCK"] = "sim";
+    // The model stands still until the whole stack and this test take part.
+    std::string wait = "coil-drive,integration-test";
+    if (opt_.start_planner) wait += ",field-planner";
+    if (opt_.start_localization) wait += ",localization";
+    plant_argv.insert(plant_argv.end(), {"--lockstep-wait", wait});
+  } else {
+    env["ROTAMAG_CLOCK"] = "wall";
+  }
+  plant_ = std::make_unique<ServiceProcess>("plant", plant_argv, env, scratch_ + "/plant.log");
   drive_ = std::make_unique<ServiceProcess>(
       "drive",
       // --realtime: SCHED_FIFO for the 1 kHz loop where permitted (else normal scheduling, logged). A starved
@@ -115,6 +132,7 @@ BenchStack::BenchStack(StackOptions options) : opt_(std::move(options)) {
 
   for (const auto& [k, v] : env) setenv(k.c_str(), v.c_str(), 1);
   node_ = std::make_unique<dds::Node>("integration-test");
+  clock_ = std::make_unique<dds::ServiceClock>(*node_);
   velocity_ = node_->makeWriter<msg::VelocityCommandPubSubType>(dds::topic::kVelocityCommand, "command");
   setpoint_ = node_->makeWriter<msg::RotatingFieldSetpointPubSubType>(dds::topic::kFieldSetpoint, "setpoint");
   truth_ = node_->makeReader<msg::DeviceStatePubSubType>(
@@ -145,6 +163,7 @@ BenchStack::BenchStack(StackOptions options) : opt_(std::move(options)) {
 }
 
 BenchStack::~BenchStack() {
+  clock_.reset();  // leaves the lock-step: the services run their shutdown in model time without the test
   node_.reset();
   if (localization_) localization_->stop();
   if (planner_) planner_->stop();
@@ -152,13 +171,59 @@ BenchStack::~BenchStack() {
   if (plant_) plant_->stop();
 }
 
+double BenchStack::now() {
+  if (simulated()) return clock_->get().nowNs() * 1e-9;
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+void BenchStack::advance(double seconds) {
+  if (!simulated()) {
+    std::this_thread::sleep_for(std::chrono::duration<double>(std::max(0.0, seconds)));
+    return;
+  }
+  Clock& c = clock_->get();
+  const int64_t until = c.nowNs() + secondsToNs(seconds);
+  const auto wall_limit = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  // sleepUntil returns early on a wake-up; the simulated clock does not move while nothing answers, so a stop of
+  // the whole stack is caught by the wall-clock limit (the plant re-sends each tick every 100 ms).
+  while (!c.sleepUntil(until)) {
+    if (std::chrono::steady_clock::now() > wall_limit)
+      throw std::runtime_error("the simulated clock stood still for 60 s of wall time\n" + logs());
+  }
+}
+
 void BenchStack::waitReady(double timeout_s) {
   const auto ms = std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
-  if (!truth_->waitForSample(ms)) throw std::runtime_error("no ground truth within timeout\n" + logs());
-  if (!drive_status_->waitForSample(ms)) throw std::runtime_error("no drive status within timeout\n" + logs());
+  double joined_at = 0;
+  if (simulated()) {
+    // Joining waits for the plant's first tick; the plant steps once every service has joined too.
+    clock_->join();
+    if (!clock_->sim()->joined()) throw std::runtime_error("could not join the simulated clock\n" + logs());
+    joined_at = now();
+  }
+  if (simulated()) {
+    // Holding the first tick: every stream this test watches is matched before model time moves.
+    if (!truth_->waitForMatch(ms) || !coils_->waitForMatch(ms) || !drive_status_->waitForMatch(ms) ||
+        !commands_->waitForMatch(ms) || (planner_ && !planner_status_->waitForMatch(ms)) ||
+        (localization_ && !pose_->waitForMatch(ms)))
+      throw std::runtime_error("services did not match the test's readers\n" + logs());
+  }
+  auto waitSample = [&](auto& reader) {
+    if (!simulated()) return reader->waitForSample(ms).has_value();
+    for (int i = 0; i < 2000 && !reader->latest(); ++i) advance(0.01);  // 20 s of model time at most
+    return reader->latest().has_value();
+  };
+  if (!waitSample(truth_)) throw std::runtime_error("no ground truth within timeout\n" + logs());
+  if (!waitSample(drive_status_)) throw std::runtime_error("no drive status within timeout\n" + logs());
   if (planner_ && !velocity_->waitForMatch(ms)) throw std::runtime_error("planner did not subscribe\n" + logs());
   if (!setpoint_->waitForMatch(ms)) throw std::runtime_error("drive did not subscribe to setpoints\n" + logs());
-  if (localization_ && !pose_->waitForSample(ms)) throw std::runtime_error("no localized pose within timeout\n" + logs());
+  if (localization_ && !waitSample(pose_)) throw std::runtime_error("no localized pose within timeout\n" + logs());
+  if (simulated()) {
+    // How many ticks readiness took depends on discovery (a sample written before a reader matched is never
+    // seen); the test starts at the next whole second of model time, so runs are reproducible.
+    const double t = now() - joined_at;
+    advance(std::ceil(t + 1e-6) - t);
+  }
 }
 
 void BenchStack::sendPath(const std::vector<std::pair<Vec3, double>>& waypoints, double tolerance, bool hold_last) {
@@ -202,7 +267,7 @@ std::vector<TimedPosition> BenchStack::record(double seconds) {
     samples_.clear();
     recording_ = true;
   }
-  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  advance(seconds);
   std::lock_guard<std::mutex> lock(mutex_);
   recording_ = false;
   return samples_;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "rotamag/dds/node.h"
+#include "rotamag/dds/sim_clock.h"
 #include "rotamag/msg/coilPubSubTypes.h"
 #include "rotamag/msg/devicePubSubTypes.h"
 #include "rotamag/msg/healthPubSubTypes.h"
@@ -25,6 +26,10 @@ struct StackOptions {
   double field_magnitude = 0.008;        // [T] the planner's rotating-field magnitude
   bool start_localization = false;       // plant cameras + rotamag-localization (closed loop)
   double camera_frame_rate = 0;          // [frames/s]; 0 = the shipped rig's (deploy/config/cameras.yaml)
+  // Simulated clock (lock-step on the plant's model time; docs/decisions.md): the physics does not depend on how
+  // busy the machine is. ROTAMAG_TEST_CLOCK=wall runs every stack paced instead.
+  bool sim_clock = defaultSimClock();
+  static bool defaultSimClock();
 };
 
 struct TimedPosition {
@@ -48,6 +53,14 @@ class BenchStack {
   // Waits (bounded) until ground truth flows and the planner subscribes to velocity commands.
   void waitReady(double timeout_s = 20.0);
 
+  bool simulated() const { return clock_ && clock_->simulated(); }
+  // The test's time [s]: model time on the simulated clock, else the steady wall clock.
+  double now();
+  // Lets `seconds` of the test's time pass (model time, as fast as the stack computes it; or a wall sleep).
+  // On the simulated clock the test is a lock-step participant: between advance() calls the model stands still,
+  // so commands sent at a model instant act at that instant. Throws if the clock stops for a minute of wall time.
+  void advance(double seconds);
+
   void sendVelocity(const Vec3& v, const std::string& device = "swimmer1");
   // Closed loop: a waypoint path (position, speed) for swimmer1; empty = cancel. PositionGoal.tolerance [m]
   // (0 = the planner's) and hold_last.
@@ -57,7 +70,7 @@ class BenchStack {
   std::optional<msg::PlannerStatus> latestPlanner() const;
   void sendSetpoint(const Vec3& axis, double omega, double magnitude, bool enable = true);
 
-  // Ground-truth positions of swimmer1 recorded from now for `seconds` of wall time.
+  // Ground-truth positions of swimmer1 recorded from now for `seconds` of the test's time.
   std::vector<TimedPosition> record(double seconds);
   // Ground truth and localized poses of swimmer1 over the same `seconds`.
   std::pair<std::vector<TimedPosition>, std::vector<TimedPosition>> recordWithPoses(double seconds);
@@ -78,6 +91,7 @@ class BenchStack {
   std::unique_ptr<dds::Reader<msg::DevicePose>> pose_;
   std::unique_ptr<dds::Reader<msg::PlannerStatus>> planner_status_;
   std::unique_ptr<dds::Node> node_;
+  std::unique_ptr<dds::ServiceClock> clock_;  // after node_: goes first
   std::unique_ptr<dds::Writer<msg::VelocityCommand>> velocity_;
   std::unique_ptr<dds::Writer<msg::RotatingFieldSetpoint>> setpoint_;
   std::unique_ptr<dds::Reader<msg::DeviceState>> truth_;

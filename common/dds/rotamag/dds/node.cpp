@@ -8,6 +8,8 @@
 #include "rotamag/msg/commonTypeObject.h"
 #include "rotamag/msg/coilTypeObject.h"
 #include "rotamag/msg/cameraTypeObject.h"
+#include "rotamag/msg/clockTypeObject.h"
+#include "rotamag/clock/clock.h"
 
 #include <unistd.h>
 
@@ -35,7 +37,7 @@ using eprosima::fastrtps::types::ReturnCode_t;
 
 namespace {
 
-constexpr const char* kRoles[] = {"command", "setpoint", "stream", "state", "frame"};
+constexpr const char* kRoles[] = {"command", "setpoint", "stream", "state", "frame", "clock"};
 constexpr std::size_t kMaxCounters = 32;        // health.idl: sequence<Counter, 32>
 constexpr std::size_t kCounterNameBound = 48;   // string<48>
 constexpr std::size_t kServiceBound = 48;       // string<48>
@@ -52,7 +54,7 @@ void checkRole(const std::string& role) {
     if (role == r) return;
   }
   throw std::invalid_argument("unknown DDS QoS role '" + role +
-                              "' (expected one of: command, setpoint, stream, state, frame)");
+                              "' (expected one of: command, setpoint, stream, state, frame, clock)");
 }
 
 std::string bounded(const std::string& s, std::size_t bound) { return s.size() <= bound ? s : s.substr(0, bound); }
@@ -77,9 +79,13 @@ void loadProfilesOnce(const std::string& file) {
 
 // ---------------------------------------------------------------- free functions
 
-int64_t nowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
+int64_t nowNs() { return rotamag::processClock().nowNs(); }
+
+bool simulatedClockFromEnvironment() {
+  const char* v = envOrNull("ROTAMAG_CLOCK");
+  if (v == nullptr || std::string(v) == "wall") return false;
+  if (std::string(v) == "sim") return true;
+  throw std::runtime_error(std::string("ROTAMAG_CLOCK='") + v + "' is not a clock (expected 'wall' or 'sim')");
 }
 
 int domainFromEnvironment() {
@@ -131,6 +137,16 @@ struct Node::Impl {
   std::unique_ptr<Writer<rotamag::msg::Health>> health_writer;
   fdds::DataWriter* health_dw = nullptr;
   std::thread health_thread;
+
+  mutable std::mutex count_mutex;  // the registry below; offsets of reader counts
+  std::vector<std::shared_ptr<detail::SampleCount>> counts;
+  std::condition_variable processed_cv;
+  std::atomic<int> count_waiters{0};
+
+  std::atomic<bool> deferring{false};
+  std::mutex defer_mutex;  // the queue
+  std::vector<std::pair<std::shared_ptr<detail::SampleCount>, std::function<void()>>> deferred;
+  std::mutex delivery_mutex;
 };
 
 namespace {
@@ -147,6 +163,7 @@ void registerAllTypeObjects() {
     registercameraTypes();
     registermagnetTypes();
     registerhealthTypes();
+    registerclockTypes();
   });
 }
 }  // namespace
@@ -154,6 +171,7 @@ void registerAllTypeObjects() {
 Node::Node(const std::string& service_name) : impl_(std::make_unique<Impl>()), service_(service_name) {
   if (service_.empty()) throw std::invalid_argument("Node: service name must not be empty");
   domain_ = domainFromEnvironment();
+  lockstep_ = simulatedClockFromEnvironment();
   const std::string file = profilesFile();
   const std::string profile = participantProfile();
   loadProfilesOnce(file);
@@ -272,7 +290,8 @@ fdds::Topic* Node::topicFor(const std::string& name, fdds::TypeSupport type) {
 
 fdds::DataWriter* Node::createWriter(fdds::Topic* t, const std::string& role) {
   checkRole(role);
-  const std::string profile = "rotamag." + role + ".writer";
+  const bool lossy = role == "stream" || role == "frame";
+  const std::string profile = "rotamag." + role + (lockstep_ && lossy ? ".lockstep" : "") + ".writer";
   fdds::DataWriter* w = impl_->publisher->create_datawriter_with_profile(t, profile, nullptr, fdds::StatusMask::none());
   if (w == nullptr) {
     throw std::runtime_error("cannot create DataWriter on '" + t->get_name() + "' with profile '" + profile +
@@ -283,7 +302,8 @@ fdds::DataWriter* Node::createWriter(fdds::Topic* t, const std::string& role) {
 
 fdds::DataReader* Node::createReader(fdds::Topic* t, const std::string& role, fdds::DataReaderListener* l) {
   checkRole(role);
-  const std::string profile = "rotamag." + role + ".reader";
+  const bool lossy = role == "stream" || role == "frame";
+  const std::string profile = "rotamag." + role + (lockstep_ && lossy ? ".lockstep" : "") + ".reader";
   fdds::DataReader* r =
       impl_->subscriber->create_datareader_with_profile(t, profile, l, fdds::StatusMask::data_available());
   if (r == nullptr) {
@@ -331,6 +351,108 @@ void Node::release(detail::EndpointLink& link) {
   link.writer = nullptr;
   link.reader = nullptr;
   link.node = nullptr;
+}
+
+// ---------------------------------------------------------------- lock-step counts
+
+std::shared_ptr<detail::SampleCount> Node::makeCount(const std::string& topic, bool writer) {
+  auto c = std::make_shared<detail::SampleCount>();
+  c->topic = topic;
+  c->writer = writer;
+  c->counted = lockstep::countedTopic(topic);
+  std::lock_guard<std::mutex> lock(impl_->count_mutex);
+  // A dead reader's count is dropped; a writer's stays (what it wrote was written).
+  impl_->counts.erase(std::remove_if(impl_->counts.begin(), impl_->counts.end(),
+                                     [](const auto& k) { return !k->writer && !k->alive.load(); }),
+                      impl_->counts.end());
+  impl_->counts.push_back(c);
+  return c;
+}
+
+void Node::notifyProcessed() {
+  if (impl_->count_waiters.load() == 0) return;
+  { std::lock_guard<std::mutex> lock(impl_->count_mutex); }
+  impl_->processed_cv.notify_all();
+}
+
+void Node::defer(std::shared_ptr<detail::SampleCount> count, std::function<void()> deliver) {
+  {
+    std::lock_guard<std::mutex> lock(impl_->defer_mutex);
+    impl_->deferred.emplace_back(count, std::move(deliver));
+  }
+  count->n.fetch_add(1);
+  notifyProcessed();
+}
+
+void Node::deferDelivery(bool on) {
+  impl_->deferring.store(on);
+  if (!on) runDeferred();
+}
+
+bool Node::deferringDelivery() const { return impl_->deferring.load(); }
+
+std::mutex& Node::deliveryMutex() { return impl_->delivery_mutex; }
+
+void Node::runDeferred() {
+  std::vector<std::pair<std::shared_ptr<detail::SampleCount>, std::function<void()>>> batch;
+  {
+    std::lock_guard<std::mutex> lock(impl_->defer_mutex);
+    batch.swap(impl_->deferred);
+  }
+  // One order whatever the order of arrival across topics: by topic, then as they came.
+  std::stable_sort(batch.begin(), batch.end(), [](const auto& a, const auto& b) { return a.first->topic < b.first->topic; });
+  std::lock_guard<std::mutex> lock(impl_->delivery_mutex);
+  for (auto& [count, deliver] : batch)
+    if (count->alive.load()) deliver();
+}
+
+lockstep::Counts Node::writtenCounts() const {
+  lockstep::Counts out;
+  std::lock_guard<std::mutex> lock(impl_->count_mutex);
+  for (const auto& c : impl_->counts)
+    if (c->writer && c->counted) out[c->topic] += c->n.load();
+  return out;
+}
+
+int Node::awaitCounts(const lockstep::Counts& totals, std::chrono::nanoseconds give_up,
+                      const std::atomic<bool>* stop) {
+  std::unique_lock<std::mutex> lock(impl_->count_mutex);
+  impl_->count_waiters.fetch_add(1);
+  uint64_t last_missing = UINT64_MAX;
+  auto progress_at = std::chrono::steady_clock::now();
+  int rebased = 0;
+  for (;;) {
+    uint64_t missing = 0;
+    for (const auto& c : impl_->counts)
+      if (!c->writer && c->counted && c->alive.load()) missing += lockstep::shortfall(totals, c->topic, c->n.load(), c->offset);
+    const auto now = std::chrono::steady_clock::now();
+    if (missing == 0) break;
+    if (stop != nullptr && stop->load()) {
+      rebased = -1;
+      break;
+    }
+    if (missing != last_missing) {
+      last_missing = missing;
+      progress_at = now;
+    } else if (now - progress_at > give_up) {
+      for (const auto& c : impl_->counts) {
+        if (c->writer || !c->counted || !c->alive.load()) continue;
+        const uint64_t short_by = lockstep::shortfall(totals, c->topic, c->n.load(), c->offset);
+        if (short_by == 0) continue;
+        spdlog::warn("[{}] lock-step: {} sample(s) on '{}' never arrived (written before this reader matched?); "
+                     "re-based", service_, short_by, c->topic);
+        c->offset = lockstep::settledOffset(totals, c->topic, c->n.load());
+        ++rebased;
+      }
+      break;
+    }
+    impl_->processed_cv.wait_for(lock, std::chrono::milliseconds(1));
+  }
+  if (rebased >= 0)
+    for (const auto& c : impl_->counts)
+      if (!c->writer && c->counted && c->alive.load()) c->offset = lockstep::settledOffset(totals, c->topic, c->n.load());
+  impl_->count_waiters.fetch_sub(1);
+  return rebased;
 }
 
 // ---------------------------------------------------------------- health

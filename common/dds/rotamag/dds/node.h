@@ -18,6 +18,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -29,10 +30,17 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "rotamag/clock/lockstep.h"
+
 namespace rotamag::dds {
 
-// CLOCK_REALTIME in ns: the source time stamp of every sample.
+// The process clock's present time in ns (rotamag/clock/clock.h): CLOCK_REALTIME on a rig, model time on a
+// simulated bench. The source time stamp of every sample.
 int64_t nowNs();
+
+// ROTAMAG_CLOCK: "wall" (default) or "sim" (the lock-step simulated clock of rotamag/dds/sim_clock.h).
+// Throws std::runtime_error on any other value.
+bool simulatedClockFromEnvironment();
 
 // ROTAMAG_DOMAIN_ID (0..232), default 0. Throws std::runtime_error on a malformed value.
 int domainFromEnvironment();
@@ -61,6 +69,8 @@ inline constexpr const char* kMagnetSetpoint = "rotamag/magnet/setpoint";
 inline constexpr const char* kMagnetCommand = "rotamag/magnet/command";
 inline constexpr const char* kMagnetState = "rotamag/magnet/state";
 inline constexpr const char* kHealth = "rotamag/health";
+inline constexpr const char* kClockTick = "rotamag/clock/tick";
+inline constexpr const char* kClockAck = "rotamag/clock/ack";
 }  // namespace topic
 
 // Health states on the wire (health.idl).
@@ -77,6 +87,15 @@ struct EndpointLink {
   eprosima::fastdds::dds::DataWriter* writer = nullptr;  // one of writer / reader is set
   eprosima::fastdds::dds::DataReader* reader = nullptr;
 };
+// Samples written (writer) or processed, callback done (reader) on one topic: the lock-step's counts.
+struct SampleCount {
+  std::string topic;
+  bool writer = false;
+  bool counted = false;          // lockstep::countedTopic(topic)
+  std::atomic<bool> alive{true}; // a reader that is gone is no longer waited for
+  std::atomic<uint64_t> n{0};
+  uint64_t offset = 0;           // reader: samples of the totals it will never see (Node::awaitCounts only)
+};
 }  // namespace detail
 
 // Typed writer. write() stamps header.stamp_ns (if the caller left it 0) and header.seq.
@@ -91,6 +110,8 @@ class Writer {
   int matched() const;               // matched readers
   bool waitForMatch(std::chrono::milliseconds timeout, int count = 1) const;
   uint64_t written() const { return written_.load(); }
+  // Reliable roles: waits until every matched reader acknowledged what was written (false on timeout).
+  bool waitForAcknowledgments(std::chrono::milliseconds timeout);
 
  private:
   Node* node_;
@@ -99,6 +120,7 @@ class Writer {
   std::atomic<uint64_t> written_{0};
   std::atomic<bool> warned_{false};
   std::shared_ptr<detail::EndpointLink> link_;
+  std::shared_ptr<detail::SampleCount> count_;
 };
 
 // Typed reader: a callback on the DDS thread for each valid sample, and the latest sample kept for polling.
@@ -120,6 +142,8 @@ class Reader {
  private:
   friend class Node;
   class Listener;
+  void deliver(const T& sample, const eprosima::fastdds::dds::SampleInfo& info);  // latest, counters, callback
+  Node* node_ = nullptr;
   Callback callback_;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   std::unique_ptr<eprosima::fastdds::dds::DataReaderListener> listener_;
@@ -128,6 +152,7 @@ class Reader {
   std::optional<T> latest_;
   std::atomic<uint64_t> received_{0};
   std::shared_ptr<detail::EndpointLink> link_;
+  std::shared_ptr<detail::SampleCount> count_;
 };
 
 // One per process. Publishes rotamag/health at 1 Hz (and at once on state change or error).
@@ -153,6 +178,23 @@ class Node {
   void publishHealthNow();                         // synchronous publish on the caller's thread
   HealthState state() const;
 
+  // Simulated clock (ROTAMAG_CLOCK=sim when this node was made): the lossy roles (stream, frame) use their
+  // reliable ".lockstep" profiles and every sample on a counted topic is counted.
+  bool lockstep() const { return lockstep_; }
+  // Samples this node wrote per counted topic (cumulative).
+  lockstep::Counts writtenCounts() const;
+  // Waits until every live reader of this node has processed what `totals` promise for its topic (samples of
+  // lock-step participants). A reader still short after `give_up` of wall time without progress is re-based
+  // (those samples cannot arrive: written before it matched); returns how many readers were re-based, -1 if
+  // `stop` turned true first.
+  int awaitCounts(const lockstep::Counts& totals, std::chrono::nanoseconds give_up, const std::atomic<bool>* stop);
+  // A joined lock-step participant defers every counted sample (latest copy, counters, callback) until the clock
+  // thread handles the next tick (runDeferred), so the process sees its inputs at tick boundaries only, never
+  // in the middle of its own work: runs are deterministic. Off again: what is queued is delivered at once.
+  void deferDelivery(bool on);
+  bool deferringDelivery() const;
+  void runDeferred();
+
   const std::string& serviceName() const { return service_; }
   int domain() const { return domain_; }
   eprosima::fastdds::dds::DomainParticipant* participant() const { return participant_; }
@@ -162,6 +204,7 @@ class Node {
   std::unique_ptr<Impl> impl_;
   std::string service_;
   int domain_ = 0;
+  bool lockstep_ = false;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
 
   eprosima::fastdds::dds::Topic* topicFor(const std::string& name, eprosima::fastdds::dds::TypeSupport type);
@@ -173,6 +216,10 @@ class Node {
   std::shared_ptr<detail::EndpointLink> attach(eprosima::fastdds::dds::DataWriter* w);
   std::shared_ptr<detail::EndpointLink> attach(eprosima::fastdds::dds::DataReader* r);
   void release(detail::EndpointLink& link);  // deletes the link's entity now; caller holds link.mutex
+  std::shared_ptr<detail::SampleCount> makeCount(const std::string& topic, bool writer);
+  void notifyProcessed();  // a reader finished a callback (wakes awaitCounts)
+  void defer(std::shared_ptr<detail::SampleCount> count, std::function<void()> deliver);
+  std::mutex& deliveryMutex();  // held while a deferred sample is delivered (a Reader waits for it to go)
   template <class T> friend class Writer;
   template <class T> friend class Reader;
 };

@@ -12,7 +12,8 @@ namespace rotamag::dds {
 // ---------------------------------------------------------------- Writer
 
 template <class T>
-Writer<T>::Writer(Node& node, eprosima::fastdds::dds::DataWriter* w) : node_(&node), writer_(w), link_(node.attach(w)) {}
+Writer<T>::Writer(Node& node, eprosima::fastdds::dds::DataWriter* w)
+    : node_(&node), writer_(w), link_(node.attach(w)), count_(node.makeCount(w->get_topic()->get_name(), true)) {}
 
 template <class T>
 Writer<T>::~Writer() {
@@ -37,7 +38,18 @@ bool Writer<T>::write(T& sample) {
     return false;
   }
   written_.fetch_add(1);
+  count_->n.fetch_add(1);
   return true;
+}
+
+template <class T>
+bool Writer<T>::waitForAcknowledgments(std::chrono::milliseconds timeout) {
+  std::lock_guard<std::mutex> lock(link_->mutex);
+  if (link_->node == nullptr) return false;
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
+  return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<int32_t>(ns / 1000000000),
+                                                                          static_cast<uint32_t>(ns % 1000000000))) ==
+         eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
 }
 
 template <class T>
@@ -72,14 +84,16 @@ class Reader<T>::Listener : public eprosima::fastdds::dds::DataReaderListener {
     eprosima::fastdds::dds::SampleInfo info;
     while (reader->take_next_sample(&sample_, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;  // dispose / unregister notifications carry no data
-      {
-        std::lock_guard<std::mutex> lock(owner_->mutex_);
-        owner_->latest_ = sample_;
-        owner_->received_.fetch_add(1);
+      if (owner_->count_->counted && node_->deferringDelivery()) {
+        // Lock-step: delivered when the next tick is handled (Node::runDeferred); counted now, so the tick's
+        // gate knows it is here.
+        Reader<T>* owner = owner_;
+        node_->defer(owner_->count_, [owner, s = sample_, info] { owner->deliver(s, info); });
+        continue;
       }
-      owner_->cv_.notify_all();
-      node_->count("received");
-      if (owner_->callback_) owner_->callback_(sample_, info);
+      owner_->deliver(sample_, info);
+      owner_->count_->n.fetch_add(1);  // processed: what the lock-step waits for
+      if (owner_->count_->counted) node_->notifyProcessed();
     }
   }
 
@@ -90,7 +104,28 @@ class Reader<T>::Listener : public eprosima::fastdds::dds::DataReaderListener {
 };
 
 template <class T>
+void Reader<T>::deliver(const T& sample, const eprosima::fastdds::dds::SampleInfo& info) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    latest_ = sample;
+    received_.fetch_add(1);
+  }
+  cv_.notify_all();
+  node_->count("received");
+  if (callback_) callback_(sample, info);
+}
+
+template <class T>
 Reader<T>::~Reader() {
+  if (count_ && link_) {
+    std::lock_guard<std::mutex> lock(link_->mutex);
+    if (link_->node != nullptr) {
+      std::lock_guard<std::mutex> delivery(link_->node->deliveryMutex());  // no deferred delivery after this
+      count_->alive.store(false);
+    } else {
+      count_->alive.store(false);
+    }
+  }
   if (!link_) return;
   // Deleting the DataReader first waits for a callback in flight; only then may the listener go.
   std::lock_guard<std::mutex> lock(link_->mutex);
@@ -148,7 +183,9 @@ std::unique_ptr<Reader<typename PubSubT::type>> Node::makeReader(const std::stri
   eprosima::fastdds::dds::Topic* t = topicFor(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubT()));
   auto reader = std::make_unique<Reader<T>>();
   reader->callback_ = std::move(cb);
+  reader->node_ = this;
   reader->listener_ = std::make_unique<typename Reader<T>::Listener>(reader.get(), this);
+  reader->count_ = makeCount(topic_name, false);
   // Samples may arrive as soon as the DataReader exists; the listener needs only what is set above.
   reader->reader_ = createReader(t, role, reader->listener_.get());
   reader->link_ = attach(reader->reader_);

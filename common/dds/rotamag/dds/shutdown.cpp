@@ -15,6 +15,7 @@
 #include <string>
 #include <thread>
 
+#include "rotamag/clock/clock.h"
 #include "rotamag/dds/node.h"
 
 namespace rotamag::dds::shutdown {
@@ -47,6 +48,7 @@ void onSignal(int sig) {
 void notifyAll() {
   { std::lock_guard<std::mutex> lock(g_mutex); }  // orders the flag before a waiter's predicate check
   g_cv.notify_all();
+  rotamag::processClock().wake();  // a loop sleeping on the process clock sees the request at once
 }
 
 void watcher() {

@@ -21,12 +21,6 @@ timespec toTimespec(int64_t ns) {
 
 }  // namespace
 
-int64_t monotonicNs() {
-  timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
-
 void DurationStats::record(double seconds) {
   if (!(seconds >= 0)) seconds = 0;
   const int bin = std::min(kBins - 1, static_cast<int>(seconds / kBinWidth));
@@ -54,9 +48,20 @@ double DurationStats::quantile(double q) const {
   return max_;
 }
 
-PeriodicLoop::PeriodicLoop(double rate_hz) : period_ns_(static_cast<int64_t>(std::llround(1e9 / rate_hz))) {}
+PeriodicLoop::PeriodicLoop(double rate_hz, Clock* clock)
+    : period_ns_(static_cast<int64_t>(std::llround(1e9 / rate_hz))),
+      clock_(clock != nullptr && clock->simulated() ? clock : nullptr) {}
 
 double PeriodicLoop::waitNext() {
+  if (clock_ != nullptr) {
+    if (next_ns_ == 0) next_ns_ = origin_ns_ = clock_->nowNs();
+    next_ns_ += period_ns_;
+    // An early return (a wake-up, or a plant that is gone while stopping) still moves on by one period: the loop's
+    // time is its deadlines, and a shutdown ramp must be able to finish without the plant.
+    clock_->sleepUntil(next_ns_);
+    ++ticks_;
+    return (next_ns_ - origin_ns_) * 1e-9 + 1.0;
+  }
   if (next_ns_ == 0) {
     next_ns_ = monotonicNs();
     last_wake_ns_ = 0;

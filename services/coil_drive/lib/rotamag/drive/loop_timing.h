@@ -7,6 +7,8 @@
 #include <string>
 #include <time.h>
 
+#include "rotamag/clock/clock.h"
+
 namespace rotamag::drive {
 
 // Histogram of non-negative durations with 1 us bins up to 50 ms (larger values land in the last bin; the
@@ -31,11 +33,17 @@ class DurationStats {
 
 class PeriodicLoop {
  public:
-  explicit PeriodicLoop(double rate_hz);
+  // On a simulated clock (clock->simulated()) the loop follows model time: every deadline is met exactly (a
+  // 1 kHz loop ticks 1000 times per simulated second), there are no overruns and no jitter to record.
+  // Otherwise it sleeps on CLOCK_MONOTONIC with absolute deadlines.
+  explicit PeriodicLoop(double rate_hz, Clock* clock = nullptr);
 
-  // Sleeps until the next deadline and returns it [s, CLOCK_MONOTONIC]. A wake-up more than one period
-  // late counts an overrun and moves the schedule to now (missed ticks are skipped, not bunched).
+  // Sleeps until the next deadline and returns it [s]: CLOCK_MONOTONIC, or model seconds since the loop's first
+  // call plus one. A wake-up more than one period late counts an overrun and moves the schedule to now (missed
+  // ticks are skipped, not bunched).
   double waitNext();
+  // The present deadline on the process clock's axis [ns since the Unix epoch] (sample stamps).
+  int64_t deadlineNs() const { return clock_ != nullptr ? next_ns_ : 0; }
 
   double period() const { return period_ns_ * 1e-9; }
   uint64_t ticks() const { return ticks_; }
@@ -47,6 +55,8 @@ class PeriodicLoop {
 
  private:
   int64_t period_ns_;
+  Clock* clock_ = nullptr;  // simulated only
+  int64_t origin_ns_ = 0;
   int64_t next_ns_ = 0;
   int64_t last_wake_ns_ = 0;
   uint64_t ticks_ = 0;
@@ -55,8 +65,7 @@ class PeriodicLoop {
   DurationStats wake_latency_;
 };
 
-// CLOCK_MONOTONIC now [ns].
-int64_t monotonicNs();
+using rotamag::monotonicNs;  // CLOCK_MONOTONIC now [ns]
 
 // Tries SCHED_FIFO at `priority` and locks memory; false with the reason if not permitted.
 bool tryRealtime(int priority, std::string& why);

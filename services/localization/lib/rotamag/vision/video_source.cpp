@@ -1,5 +1,7 @@
 #include "rotamag/vision/video_source.h"
 
+#include "rotamag/clock/clock.h"
+
 #include <chrono>
 #include <stdexcept>
 
@@ -36,8 +38,7 @@ bool VideoSource::read(std::vector<cv::Mat>& frames, int64_t& stamp_ns) {
     any_device = any_device || is_device_[i];
   }
   if (any_device) {
-    stamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                   std::chrono::system_clock::now().time_since_epoch()).count();
+    stamp_ns = rotamag::wallNs();  // a live camera: the frame exists now, on the wall clock
   } else {
     stamp_ns = start_ns_ + static_cast<int64_t>(static_cast<double>(index_) * 1e9 / frame_rate_);
   }
