@@ -46,7 +46,7 @@ if(TARGET rotamag-localization)
   add_executable(integration_sim_clock sim_clock_test.cpp)
   target_link_libraries(integration_sim_clock PRIVATE rotamag_test_support GTest::gtest_main)
   add_dependencies(integration_sim_clock rotamag-plant-sim rotamag-coil-drive rotamag-field-planner rotamag-localization)
-  foreach(t SimulatedClock.RepeatedRunsAreIdentical SimulatedClock.PacedAndSimulatedGiveTheSamePhysics
+  foreach(t SimulatedClock.RepeatedRunsAgree SimulatedClock.PacedAndSimulatedGiveTheSamePhysics
             SimulatedClock.StalledDriveStallsTheClock)
     rotamag_integration_test(integration_sim_clock ${t})
   endforeach()
@@ -66,8 +66,7 @@ endforeach()
 # tests side by side, 100 s each, the same figures as alone). A simulated stack is CPU-bound by design, though, so
 # on two cores two of them finish no sooner than one after the other: the stacks take turns (RESOURCE_LOCK stack)
 # beside the unit tests, which keeps each stack's wall time short and the suite's tail predictable. The
-# paced-vs-simulated comparison also flies a paced stack, which must not share the cores with another stack; a
-# high COST starts that longest test first.
+# paced-vs-simulated comparison also flies a paced stack: it runs alone.
 set(ROTAMAG_STACK_TESTS
     integration_helmholtz.HelmholtzBench.HorizontalVelocityMatchesCommand integration_helmholtz.HelmholtzBench.HoverHoldsAltitude
     integration_helmholtz.HelmholtzBench.ThirtyDegreesDownGoesDown integration_helmholtz.HelmholtzBench.PlannerKilledDriveRampsToZero
@@ -76,8 +75,11 @@ if(TARGET rotamag-localization)
   list(APPEND ROTAMAG_STACK_TESTS integration_closed_loop.ClosedLoop.LocalizationMatchesGroundTruth
        integration_closed_loop.ClosedLoop.ViscosityFifteenPercentHigh integration_closed_loop.ClosedLoop.ViscosityFifteenPercentLow
        integration_closed_loop.ClosedLoop.GoalWithoutHoldStopsOnArrival integration_closed_loop.ClosedLoop.LocalizationLostStopsMotion
-       integration_sim_clock.SimulatedClock.RepeatedRunsAreIdentical integration_sim_clock.SimulatedClock.StalledDriveStallsTheClock
+       integration_sim_clock.SimulatedClock.RepeatedRunsAgree integration_sim_clock.SimulatedClock.StalledDriveStallsTheClock
        integration_sim_clock.SimulatedClock.PacedAndSimulatedGiveTheSamePhysics)
-  set_tests_properties(integration_sim_clock.SimulatedClock.PacedAndSimulatedGiveTheSamePhysics PROPERTIES COST 1000)
+  # Its paced half must not share the two cores with anything (RUN_SERIAL): a starved paced loop is the machine's
+  # error, not the code's.
+  set_tests_properties(integration_sim_clock.SimulatedClock.PacedAndSimulatedGiveTheSamePhysics PROPERTIES
+                       COST 1000 RUN_SERIAL TRUE)
 endif()
 set_tests_properties(${ROTAMAG_STACK_TESTS} PROPERTIES RESOURCE_LOCK stack)

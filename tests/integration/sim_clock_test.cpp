@@ -124,7 +124,7 @@ void expectClose(const char* what, double paced, double sim, double floor) {
 // Lock-step makes runs reproducible: the same commands at the same model instants give the same trajectory, to
 // well below anything the bench measures (paced, the same run differs by the scheduling of five processes).
 // Not bit-identical yet: the two runs part at the 1e-10 m level when the velocity command takes effect.
-TEST(SimulatedClock, RepeatedRunsAreIdentical) {
+TEST(SimulatedClock, RepeatedRunsAgree) {
   const auto a = openLoopRun("sim_repeat_a");
   const auto b = openLoopRun("sim_repeat_b");
   ASSERT_GT(a.size(), 1000u);

@@ -42,8 +42,6 @@ class PeriodicLoop {
   // call plus one. A wake-up more than one period late counts an overrun and moves the schedule to now (missed
   // ticks are skipped, not bunched).
   double waitNext();
-  // The present deadline on the process clock's axis [ns since the Unix epoch] (sample stamps).
-  int64_t deadlineNs() const { return clock_ != nullptr ? next_ns_ : 0; }
 
   double period() const { return period_ns_ * 1e-9; }
   uint64_t ticks() const { return ticks_; }
