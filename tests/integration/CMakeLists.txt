@@ -46,7 +46,7 @@ if(TARGET rotamag-localization)
   add_executable(integration_sim_clock sim_clock_test.cpp)
   target_link_libraries(integration_sim_clock PRIVATE rotamag_test_support GTest::gtest_main)
   add_dependencies(integration_sim_clock rotamag-plant-sim rotamag-coil-drive rotamag-field-planner rotamag-localization)
-  foreach(t SimulatedClock.RepeatedRunsAgree SimulatedClock.PacedAndSimulatedGiveTheSamePhysics
+  foreach(t SimulatedClock.RepeatedRunsAreIdentical SimulatedClock.PacedAndSimulatedGiveTheSamePhysics
             SimulatedClock.StalledDriveStallsTheClock)
     rotamag_integration_test(integration_sim_clock ${t})
   endforeach()
@@ -75,7 +75,7 @@ if(TARGET rotamag-localization)
   list(APPEND ROTAMAG_STACK_TESTS integration_closed_loop.ClosedLoop.LocalizationMatchesGroundTruth
        integration_closed_loop.ClosedLoop.ViscosityFifteenPercentHigh integration_closed_loop.ClosedLoop.ViscosityFifteenPercentLow
        integration_closed_loop.ClosedLoop.GoalWithoutHoldStopsOnArrival integration_closed_loop.ClosedLoop.LocalizationLostStopsMotion
-       integration_sim_clock.SimulatedClock.RepeatedRunsAgree integration_sim_clock.SimulatedClock.StalledDriveStallsTheClock
+       integration_sim_clock.SimulatedClock.RepeatedRunsAreIdentical integration_sim_clock.SimulatedClock.StalledDriveStallsTheClock
        integration_sim_clock.SimulatedClock.PacedAndSimulatedGiveTheSamePhysics)
   # Its paced half must not share the two cores with anything (RUN_SERIAL): a starved paced loop is the machine's
   # error, not the code's.

@@ -121,31 +121,23 @@ void expectClose(const char* what, double paced, double sim, double floor) {
 
 }  // namespace
 
-// Lock-step makes runs reproducible: the same commands at the same model instants give the same trajectory, to
-// well below anything the bench measures (paced, the same run differs by the scheduling of five processes).
-// Not bit-identical yet: the two runs part at the 1e-10 m level when the velocity command takes effect.
-TEST(SimulatedClock, RepeatedRunsAgree) {
+// Lock-step makes runs deterministic: the same commands at the same model instants give the same trajectory, to
+// the last bit (paced, the same run differs by the scheduling of five processes).
+TEST(SimulatedClock, RepeatedRunsAreIdentical) {
   const auto a = openLoopRun("sim_repeat_a");
   const auto b = openLoopRun("sim_repeat_b");
   ASSERT_GT(a.size(), 1000u);
   ASSERT_EQ(a.size(), b.size()) << "the same model interval should hold the same samples";
-  double worst = 0, worst_t = 0;
+  double worst = 0;
   for (size_t i = 0; i < a.size(); ++i) {
     ASSERT_NEAR(a[i].t, b[i].t, 1e-9);
     worst = std::max(worst, (a[i].p - b[i].p).norm());
-    worst_t = std::max(worst_t, std::abs(a[i].t - b[i].t));
   }
-  for (size_t i = 0; i < a.size(); ++i)
-    if ((a[i].p - b[i].p).norm() > 1e-12) {
-      std::printf("first difference at sample %zu, t = %.3f s (run a from %.3f s): %.3g m\n", i, a[i].t - a[0].t,
-                  a[0].t, (a[i].p - b[i].p).norm());
-      break;
-    }
   const std::vector<TimedPosition> steady(a.end() - 600, a.end());  // the last 3 s (200 Hz)
   const Vec3 v = fitVelocity(steady);
   std::printf("two simulated runs: %zu samples each, largest position difference %.3g m, velocity %.4f mm/s\n",
               a.size(), worst, v.norm() * 1e3);
-  EXPECT_LT(worst, 1e-6) << "lock-step runs differ";
+  EXPECT_LT(worst, 1e-15) << "lock-step runs differ";
   EXPECT_NEAR(v.x(), 0.35e-3, 0.02 * 0.35e-3) << "and the physics is the bench's";
 }
 

@@ -146,6 +146,7 @@ struct Node::Impl {
   std::atomic<bool> deferring{false};
   std::mutex defer_mutex;  // the queue
   std::vector<std::pair<std::shared_ptr<detail::SampleCount>, std::function<void()>>> deferred;
+  std::vector<char> deferred_held;  // parallel to deferred: held back at the previous tick already
   std::mutex delivery_mutex;
 };
 
@@ -379,12 +380,19 @@ void Node::defer(std::shared_ptr<detail::SampleCount> count, std::function<void(
   {
     std::lock_guard<std::mutex> lock(impl_->defer_mutex);
     impl_->deferred.emplace_back(count, std::move(deliver));
+    if (impl_->deferred_held.size() < impl_->deferred.size()) impl_->deferred_held.resize(impl_->deferred.size(), 0);
   }
   count->n.fetch_add(1);
   notifyProcessed();
 }
 
 void Node::deferDelivery(bool on) {
+  if (on) {
+    // What was delivered at once before this counts as delivered.
+    std::lock_guard<std::mutex> lock(impl_->count_mutex);
+    for (const auto& c : impl_->counts)
+      if (!c->writer) c->delivered = c->n.load();
+  }
   impl_->deferring.store(on);
   if (!on) runDeferred();
 }
@@ -393,17 +401,64 @@ bool Node::deferringDelivery() const { return impl_->deferring.load(); }
 
 std::mutex& Node::deliveryMutex() { return impl_->delivery_mutex; }
 
-void Node::runDeferred() {
+void Node::runDeferred(const lockstep::Counts* totals) {
   std::vector<std::pair<std::shared_ptr<detail::SampleCount>, std::function<void()>>> batch;
+  std::vector<char> held_before;
   {
     std::lock_guard<std::mutex> lock(impl_->defer_mutex);
     batch.swap(impl_->deferred);
+    held_before.swap(impl_->deferred_held);
+  }
+  held_before.resize(batch.size(), 0);
+  // Which entries go now: per reader, in arrival order, up to what the totals promise (or held once already).
+  std::vector<char> go(batch.size(), 0);
+  {
+    std::lock_guard<std::mutex> count_lock(impl_->count_mutex);  // offsets
+    std::map<const detail::SampleCount*, bool> stopped;          // a reader whose next sample waits
+    std::map<const detail::SampleCount*, uint64_t> planned;
+    for (std::size_t i = 0; i < batch.size(); ++i) {
+      const detail::SampleCount* c = batch[i].first.get();
+      if (stopped[c]) continue;
+      uint64_t due = UINT64_MAX;
+      if (totals != nullptr) {
+        auto it = totals->find(c->topic);
+        const uint64_t total = it == totals->end() ? 0 : it->second;
+        due = total > c->offset ? total - c->offset : 0;
+      }
+      if (c->delivered + planned[c] < due || held_before[i]) {
+        go[i] = 1;
+        ++planned[c];
+      } else {
+        stopped[c] = true;
+      }
+    }
+  }
+  std::vector<std::pair<std::shared_ptr<detail::SampleCount>, std::function<void()>>> now, later;
+  std::vector<char> later_held;
+  for (std::size_t i = 0; i < batch.size(); ++i) {
+    if (go[i]) {
+      now.push_back(std::move(batch[i]));
+    } else {
+      later.push_back(std::move(batch[i]));
+      later_held.push_back(1);
+    }
+  }
+  if (!later.empty()) {
+    std::lock_guard<std::mutex> lock(impl_->defer_mutex);
+    // Whatever arrived meanwhile goes after the held ones (arrival order per reader is kept).
+    later.insert(later.end(), std::make_move_iterator(impl_->deferred.begin()),
+                 std::make_move_iterator(impl_->deferred.end()));
+    later_held.resize(later.size(), 0);
+    impl_->deferred.swap(later);
+    impl_->deferred_held.swap(later_held);
   }
   // One order whatever the order of arrival across topics: by topic, then as they came.
-  std::stable_sort(batch.begin(), batch.end(), [](const auto& a, const auto& b) { return a.first->topic < b.first->topic; });
+  std::stable_sort(now.begin(), now.end(), [](const auto& a, const auto& b) { return a.first->topic < b.first->topic; });
   std::lock_guard<std::mutex> lock(impl_->delivery_mutex);
-  for (auto& [count, deliver] : batch)
+  for (auto& [count, deliver] : now) {
+    ++count->delivered;
     if (count->alive.load()) deliver();
+  }
 }
 
 lockstep::Counts Node::writtenCounts() const {

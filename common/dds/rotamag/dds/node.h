@@ -95,6 +95,7 @@ struct SampleCount {
   std::atomic<bool> alive{true}; // a reader that is gone is no longer waited for
   std::atomic<uint64_t> n{0};
   uint64_t offset = 0;           // reader: samples of the totals it will never see (Node::awaitCounts only)
+  uint64_t delivered = 0;        // reader, lock-step: deferred samples delivered (Node::runDeferred only)
 };
 }  // namespace detail
 
@@ -193,7 +194,10 @@ class Node {
   // in the middle of its own work: runs are deterministic. Off again: what is queued is delivered at once.
   void deferDelivery(bool on);
   bool deferringDelivery() const;
-  void runDeferred();
+  // Delivers what the tick's `totals` promise to each reader (samples written in earlier ticks), in topic order;
+  // a sample beyond that (a peer's write of the present tick that happened to arrive early) waits for the next
+  // tick, and one from outside the lock-step (nobody counts it) is delivered one tick late. nullptr: all.
+  void runDeferred(const lockstep::Counts* totals = nullptr);
 
   const std::string& serviceName() const { return service_; }
   int domain() const { return domain_; }

@@ -231,12 +231,13 @@ void SimClock::loop() {
     }
     // Inputs first: every sample the totals promise must have been processed before the tick is handled.
     const int64_t gate_start = wallNs();
-    if (node_.awaitCounts(fromMsg(t.written()), kGiveUpOnSamples, &stop_) > 0) node_.count("lockstep_rebases");
+    const lockstep::Counts totals = fromMsg(t.written());
+    if (node_.awaitCounts(totals, kGiveUpOnSamples, &stop_) > 0) node_.count("lockstep_rebases");
     if (wallNs() - gate_start > 200'000'000)
       spdlog::warn("[{}] lock-step: tick {}: inputs took {:.0f} ms to arrive", node_.serviceName(), t.tick(),
                    (wallNs() - gate_start) * 1e-6);
     const int64_t deliver_start = wallNs();
-    node_.runDeferred();  // this tick's inputs, delivered while the activity sleeps
+    node_.runDeferred(&totals);  // this tick's inputs, delivered while the activity sleeps
     const int64_t deliver_end = wallNs();
     if (deliver_end - received_wall > 300'000'000)
       spdlog::warn("[{}] lock-step: tick {} handled {:.0f} ms after it arrived (thread wake {:.0f} ms, inputs {:.0f} ms, "
