@@ -41,21 +41,6 @@ LegResult evaluateLeg(const std::vector<TimedPosition>& rec, const Vec3& a, cons
   return r;
 }
 
-// Sends a path and waits (bounded) until the planner reports position mode, re-sending as an operator
-// would if the planner had no fresh pose yet.
-void sendPathAccepted(BenchStack& s, const std::vector<std::pair<Vec3, double>>& path) {
-  for (int attempt = 0; attempt < 8; ++attempt) {
-    s.sendPath(path);
-    const double t0 = s.now();
-    while (s.now() - t0 < 1.0) {
-      auto st = s.latestPlanner();
-      if (st && st->mode() == 2) return;
-      s.advance(0.02);
-    }
-  }
-  throw std::runtime_error("planner never accepted the path\n" + s.logs());
-}
-
 // Bounded wait until every coil current is below 20 mA (the drive's safe state reached the plant).
 bool waitCoilsAtZero(BenchStack& s, double timeout) {
   const double t0 = s.now();
@@ -66,12 +51,6 @@ bool waitCoilsAtZero(BenchStack& s, double timeout) {
     s.advance(0.02);
   }
   return false;
-}
-
-Vec3 positionNow(BenchStack& s) {
-  auto t = s.latestTruth();
-  if (!t) throw std::runtime_error("no ground truth");
-  return Vec3(t->position().x(), t->position().y(), t->position().z());
 }
 
 void runClosedLoop(double viscosity_scale, const std::string& name) {

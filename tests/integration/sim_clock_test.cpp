@@ -57,15 +57,8 @@ ClosedLoopFigures closedLoopRun(const std::string& name, bool simulated) {
   s.waitReady(30.0);
   s.sendVelocity(Vec3::Zero());
   s.advance(2.0);
-  auto t = s.latestTruth();
-  if (!t) throw std::runtime_error("no ground truth");
-  const Vec3 p0(t->position().x(), t->position().y(), t->position().z());
-  for (int attempt = 0; attempt < 8; ++attempt) {
-    s.sendPath({{p0, 0.0}});
-    s.advance(1.0);
-    const auto st = s.latestPlanner();
-    if (st && st->mode() == 2) break;
-  }
+  const Vec3 p0 = positionNow(s);
+  sendPathAccepted(s, {{p0, 0.0}});
   s.advance(6.0);
   ClosedLoopFigures f;
   auto [hold, poses] = s.recordWithPoses(8.0);

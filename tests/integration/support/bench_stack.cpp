@@ -303,6 +303,25 @@ std::string BenchStack::logs() const {
   return s;
 }
 
+Vec3 positionNow(const BenchStack& s) {
+  auto t = s.latestTruth();
+  if (!t) throw std::runtime_error("no ground truth");
+  return Vec3(t->position().x(), t->position().y(), t->position().z());
+}
+
+void sendPathAccepted(BenchStack& s, const std::vector<std::pair<Vec3, double>>& path) {
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    s.sendPath(path);
+    const double t0 = s.now();
+    while (s.now() - t0 < 1.0) {
+      auto st = s.latestPlanner();
+      if (st && st->mode() == 2) return;
+      s.advance(0.02);
+    }
+  }
+  throw std::runtime_error("planner never accepted the path\n" + s.logs());
+}
+
 Vec3 fitVelocity(const std::vector<TimedPosition>& samples) {
   const auto v = leastSquaresVelocity(samples.begin(), samples.end(), [](const TimedPosition& s) { return s.t; },
                                       [](const TimedPosition& s) { return s.p; });

@@ -106,6 +106,12 @@ class BenchStack {
   std::vector<msg::Health> health_samples_;
 };
 
+// swimmer1's ground-truth position now [m] (throws without one).
+Vec3 positionNow(const BenchStack& s);
+// Sends a path and waits (bounded, test time) until the planner reports position mode, re-sending as an operator
+// would if the planner had no fresh pose yet; throws if it never does.
+void sendPathAccepted(BenchStack& s, const std::vector<std::pair<Vec3, double>>& path);
+
 // Least-squares velocity of a position record [m/s].
 Vec3 fitVelocity(const std::vector<TimedPosition>& samples);
 double angleBetweenDeg(const Vec3& a, const Vec3& b);

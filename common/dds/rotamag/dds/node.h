@@ -111,8 +111,6 @@ class Writer {
   int matched() const;               // matched readers
   bool waitForMatch(std::chrono::milliseconds timeout, int count = 1) const;
   uint64_t written() const { return written_.load(); }
-  // Reliable roles: waits until every matched reader acknowledged what was written (false on timeout).
-  bool waitForAcknowledgments(std::chrono::milliseconds timeout);
 
  private:
   Node* node_;

@@ -43,16 +43,6 @@ bool Writer<T>::write(T& sample) {
 }
 
 template <class T>
-bool Writer<T>::waitForAcknowledgments(std::chrono::milliseconds timeout) {
-  std::lock_guard<std::mutex> lock(link_->mutex);
-  if (link_->node == nullptr) return false;
-  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
-  return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<int32_t>(ns / 1000000000),
-                                                                          static_cast<uint32_t>(ns % 1000000000))) ==
-         eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
-}
-
-template <class T>
 int Writer<T>::matched() const {
   std::lock_guard<std::mutex> lock(link_->mutex);
   if (link_->node == nullptr) return 0;

@@ -119,22 +119,11 @@ void SimClock::leave() {
   cv_.notify_all();
   node_.deferDelivery(false);
   sendAck(tick, true);
-  if (ack_writer_) ack_writer_->waitForAcknowledgments(std::chrono::milliseconds(200));
 }
 
 bool SimClock::joined() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return joined_;
-}
-
-bool SimClock::started() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return tick_ > 0;
-}
-
-uint64_t SimClock::ticks() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return tick_;
 }
 
 bool SimClock::waitStarted(std::chrono::milliseconds timeout) {

@@ -47,8 +47,6 @@ class SimClock final : public Clock {
   void wake() override;
   bool simulated() const override { return true; }
 
-  bool started() const;        // a tick has been seen
-  uint64_t ticks() const;      // ticks handled
   // Blocks (wall time) until a first tick arrives; false after `timeout`.
   bool waitStarted(std::chrono::milliseconds timeout);
 
