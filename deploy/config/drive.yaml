@@ -16,6 +16,14 @@ max_axis_rate: 1.5707963  # rad/s  axis turns along the great circle at most thi
 max_omega_accel: 377.0    # rad/s^2 (0 -> 30 Hz in 0.5 s)
 max_magnitude_rate: 0.02  # T/s    |B| slew towards a target (soft start)
 max_phase_rate: 3.1415927 # rad/s  extra rotation that applies a phase reference
+# Axis hold (docs/decisions.md, "Field through zero rotation"): below |Omega| = below_omega a static-ish field
+# would leave a helical swimmer free to turn about the field direction; the field then swings back and forth
+# in its plane (amplitude a (1 - |Omega|/below_omega), at swing_frequency), which pins the helix axis to x~
+# while the mean rotation, and so the propulsion, stays Omega. below_omega: 0 turns it off.
+axis_hold:
+  below_omega: 2.0        # rad/s
+  swing_amplitude: 0.6    # rad   (34 deg)
+  swing_frequency: 2.0    # Hz
 
 # Setpoints outside these are rejected (the allocator may grant less, never more).
 max_omega: 188.4955592    # rad/s  (2 pi 30 Hz)

@@ -25,6 +25,8 @@ stereo:
   pixel_sigma_floor: 0.3    # [px] centroid noise floor in the covariance
   axis_sigma: 0.03          # [rad]
   gate_px: 25               # image gate around a track's predicted centroid
+  consistency_weight: 0.05  # head-side choice: cost per unit chi^2 of the centroid rays (0 = planes/extents alone;
+                            # needed when one view sees the axis nearly end-on, docs/vision.md "Every orientation")
 
 tracker:
   process_noise: 1.0e-8     # white-acceleration PSD [m^2/s^3]: ~60 um position sigma after 1 s of coasting
@@ -35,6 +37,12 @@ tracker:
   max_tentative_misses: 2
   max_coast_time: 3.0       # [s] devices crossing can stay merged in both views for ~1.5 s
   publish_coasting: true    # publish predicted poses (confidence < 0.6) while a device is merged/occluded
+
+pose_gates:                 # poses no device can have are never published (health: rejected_poses_workspace, _jump)
+  workspace_min: [-0.0125, -0.0125, -0.025]   # [m] O_h box: the 25 x 25 x 50 mm vial about the workspace centre
+  workspace_max: [0.0125, 0.0125, 0.025]      #     (estimates outside it are neither used nor published)
+  max_speed: 5.0e-3         # [m/s] fastest plausible motion (seed swimmer: < 1 mm/s); a pose further from the
+  jump_margin: 0.3e-3       # [m]   track's last published one than max_speed * dt + jump_margin is withheld
 
 grouping:
   timeout: 0.1              # [s] frames of one exposure instant (same stamp) are waited for this long

@@ -15,8 +15,9 @@
 # the device sinks 1.9 mm during 7a and 2.5 mm during 7b with its hovers), fig.8 1 mm above it; fig.6 (9.5 mm along +x) starts 5 mm to
 # -x of it; the closed-loop part (x from its start to 9.6 mm to -x) starts 4.8 mm to +x. `figure` pairs the
 # open- and closed-loop rows in the table; recentre segments are not in it.
-# Re-centring is at 0.2 mm/s, not faster: the open-loop drift is mostly vertical, so a re-centre is often a
-# descent, and a descent near the free-sinking speed (d11 W = 0.43 mm/s in the planner's model; 0.37 mm/s in
+# Re-centring is at 0.2 mm/s, not faster (history, docs/bench.md; the descent cap it once needed is gone since
+# the planner reverses the spin through Omega = 0, issue 8): the open-loop drift is mostly vertical, so a
+# re-centre is often a descent, and a descent near the free-sinking speed (d11 W = 0.43 mm/s in the planner's model; 0.37 mm/s in
 # a fluid 15 % thicker) needs Omega -> 0, beyond it the axis flipped by 180 deg (seed ch.2 sec.3, "modulo
 # 180 deg"; sec.5 (ii)/(iii): no rapid pitch changes). At 0.35 mm/s straight down plus the feedback's
 # correction the planner crossed it, the swimmer turned over, and the ~1 mm error it left, corrected at the
@@ -71,7 +72,7 @@ segments:
     ramp: 1.5
 
   - name: re-centre after fig.7
-    recentre: {position_mm: [0, 0, 1], speed_mm_s: 0.2}   # max_descent_mm_s: 0.1 (default)
+    recentre: {position_mm: [0, 0, 1], speed_mm_s: 0.2}
     duration: 30      # 1.15: 2.6 mm, level; 0.85: 4.4 mm, 3.5 up; + ramps and ~6 s to settle. 1 mm up: fig.8
                       # sinks 3.2 mm at 0.85 (climbs 2.5 at 1.15)
 

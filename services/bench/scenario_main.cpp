@@ -175,16 +175,9 @@ int main(int argc, char** argv) {
       const Vec3 base = origin.value_or(start);
       Vec3 from = start;
       for (const auto& p : s.path) {
+        // No descent cap: the planner reverses the spin through Omega = 0 instead of turning the axis over.
         const Vec3 to = base + p.offset;
-        // A descent no faster than max_descent: near free sinking Omega -> 0 (docs/bench.md).
-        const double len = (to - from).norm();
-        const double down = len > 0 ? -(to - from).z() / len : 0.0;
-        const double speed = down > 0 ? std::min(p.speed, s.max_descent / down) : p.speed;
-        if (speed < p.speed) {
-          spdlog::info("scenario: '{}' descends {:.2f} mm: at {:.3f} mm/s ({:.3f} mm/s down) instead of {:.3f}", s.name,
-                       -(to - from).z() * 1e3, speed * 1e3, s.max_descent * 1e3, p.speed * 1e3);
-        }
-        wps.push_back(to), speeds.push_back(speed);
+        wps.push_back(to), speeds.push_back(p.speed);
         from = to;
       }
       recentre_target = wps.back();

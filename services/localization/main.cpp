@@ -65,6 +65,8 @@ void publishCounters(rotamag::dds::Node& node, const LocalizerCounters& now, Loc
   delta("coasted_poses", now.coasted, last.coasted);
   delta("border_blobs", now.border_blobs, last.border_blobs);
   delta("partial_views", now.partial_views, last.partial_views);
+  delta("rejected_poses_workspace", now.rejected_workspace, last.rejected_workspace);
+  delta("rejected_poses_jump", now.rejected_jump, last.rejected_jump);
   last = now;
 }
 
@@ -111,6 +113,11 @@ int main(int argc, char** argv) {
       return loc;
     };
     std::unique_ptr<Localizer> localizer = make_localizer(cameras);
+    const PoseGateSettings& gates = cfg.settings.gates;
+    spdlog::info("localization: poses gated to x [{:.4f}, {:.4f}] y [{:.4f}, {:.4f}] z [{:.4f}, {:.4f}] m, "
+                 "jumps above {:.2f} mm/s + {:.3f} mm", gates.workspace_min.x(), gates.workspace_max.x(),
+                 gates.workspace_min.y(), gates.workspace_max.y(), gates.workspace_min.z(), gates.workspace_max.z(),
+                 gates.max_speed * 1e3, gates.jump_margin * 1e3);
     LocalizerCounters last_counters;
 
     auto publish = [&](const std::vector<PoseEstimate>& poses, int64_t arrival_ns) {

@@ -26,7 +26,7 @@ endfunction()
 
 foreach(t HelmholtzBench.HorizontalVelocityMatchesCommand HelmholtzBench.HoverHoldsAltitude
           HelmholtzBench.ThirtyDegreesDownGoesDown HelmholtzBench.PlannerKilledDriveRampsToZero
-          HelmholtzBench.BadSetpointRejected)
+          HelmholtzBench.BadSetpointRejected HelmholtzBench.DescentAroundFreeSinkingKeepsTheAxis)
   rotamag_integration_test(integration_helmholtz ${t})
 endforeach()
 
@@ -70,7 +70,7 @@ endforeach()
 set(ROTAMAG_STACK_TESTS
     integration_helmholtz.HelmholtzBench.HorizontalVelocityMatchesCommand integration_helmholtz.HelmholtzBench.HoverHoldsAltitude
     integration_helmholtz.HelmholtzBench.ThirtyDegreesDownGoesDown integration_helmholtz.HelmholtzBench.PlannerKilledDriveRampsToZero
-    integration_helmholtz.HelmholtzBench.BadSetpointRejected)
+    integration_helmholtz.HelmholtzBench.BadSetpointRejected integration_helmholtz.HelmholtzBench.DescentAroundFreeSinkingKeepsTheAxis)
 if(TARGET rotamag-localization)
   list(APPEND ROTAMAG_STACK_TESTS integration_closed_loop.ClosedLoop.LocalizationMatchesGroundTruth
        integration_closed_loop.ClosedLoop.ViscosityFifteenPercentHigh integration_closed_loop.ClosedLoop.ViscosityFifteenPercentLow

@@ -18,6 +18,8 @@ using namespace std::chrono_literals;
 
 namespace {
 
+Vec3 fromMsgAxis(const msg::PlannerStatus& st) { return Vec3(st.axis().x(), st.axis().y(), st.axis().z()); }
+
 double maxAbsCurrent(const msg::CoilState& c) {
   return std::max({std::abs(c.current()[0]), std::abs(c.current()[1]), std::abs(c.current()[2])});
 }
@@ -95,6 +97,63 @@ TEST(HelmholtzBench, ThirtyDegreesDownGoesDown) {
   EXPECT_LT(angleBetweenDeg(v, v_cmd), 5.0);
 }
 
+// Issue 8: descents at, just below and just above the free-sinking speed d11 W (0.43 mm/s for swimmer1 in the
+// planner's model), flown one after the other from hover. Across d11 W the ch.2 solution's Omega passes through
+// zero; the field reverses its spin about the same axis, so the helix axis x_h stays within 5 degrees of the
+// commanded x~ throughout (it used to turn over when the drive turned the rotation plane by 180 degrees), and
+// each descent is flown at its commanded speed.
+TEST(HelmholtzBench, DescentAroundFreeSinkingKeepsTheAxis) {
+  BenchStack s({"descent_free_sinking"});
+  s.waitReady();
+  s.sendVelocity(Vec3::Zero());
+  s.advance(4);
+  const auto status0 = s.latestPlanner();
+  ASSERT_TRUE(status0.has_value()) << s.logs();
+
+  // speed v = e11 Omega - d11 W (axis up), so d11 W = e11 Omega_hover; e11 from the calibration file.
+  const double w_hover = status0->omega();
+  ASSERT_GT(w_hover, 0);
+  const double free_sinking = s.plannerFreeSinkingSpeed();
+  std::printf("descent: hover Omega %.3f rad/s, free sinking d11 W %.4f mm/s\n", w_hover, free_sinking * 1e3);
+  const Vec3 up0 = fromMsgAxis(*status0);
+  for (const double factor : {0.9, 1.0, 1.1}) {
+    const double speed = factor * free_sinking;
+    s.sendVelocity(Vec3(0, 0, -speed));
+    // Ramp at the planner's acceleration cap (< 0.5 s between these speeds, 4.3 s from hover), then steady.
+    double worst_deg = 0, min_up = 1, omega_min = 1e9, omega_max = -1e9;
+    const double t_end = s.now() + (factor == 0.9 ? 9.0 : 6.0);
+    while (s.now() < t_end) {
+      s.advance(0.05);
+      const auto truth = s.latestTruth();
+      const auto st = s.latestPlanner();
+      if (!truth || !st) continue;
+      const auto& q = truth->orientation();
+      const Vec3 x_h = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()) * Vec3::UnitX();
+      const Vec3 axis = fromMsgAxis(*st);
+      worst_deg = std::max(worst_deg, angleBetweenDeg(x_h, axis));
+      min_up = std::min(min_up, x_h.dot(up0));
+      omega_min = std::min(omega_min, st->omega());
+      omega_max = std::max(omega_max, st->omega());
+    }
+    const Vec3 v = fitVelocity(s.record(3.0));
+    const auto st = s.latestPlanner();
+    ASSERT_TRUE(st.has_value());
+    std::printf("descent %.1f x free sinking (%.4f mm/s): achieved vz %.4f mm/s, Omega %.3f..%.3f rad/s, x_h to x~ "
+                "worst %.2f deg, x_h . (hover axis) >= %.4f\n",
+                factor, speed * 1e3, v.z() * 1e3, omega_min, omega_max, worst_deg, min_up);
+    EXPECT_LT(worst_deg, 5.0) << "factor " << factor;
+    EXPECT_GT(min_up, std::cos(5.0 * kPi / 180)) << "the swimmer turned over at factor " << factor;
+    EXPECT_NEAR(-v.z(), speed, 0.05 * speed) << "factor " << factor;
+    // Sideways drift: the plant's 3.5-turn helix couples axial and lateral motion (A13, B31 != 0,
+    // docs/physics.md) where the planner's diagonal model does not; measured ~10 % of the descent speed.
+    EXPECT_LT(v.head<2>().norm(), 0.2 * speed) << "factor " << factor;
+    // The commanded axis is the hover's all the way: the spin sense carries the sign (Omega < 0 above d11 W).
+    EXPECT_GT(fromMsgAxis(*st).dot(up0), 1 - 1e-6) << "factor " << factor;
+    if (factor > 1) EXPECT_LT(st->omega(), 0) << "factor " << factor;
+    if (factor < 1) EXPECT_GT(st->omega(), 0) << "factor " << factor;
+  }
+}
+
 // Killing the planner: no setpoints -> the drive's watchdog ramps every channel to zero within its timeout.
 TEST(HelmholtzBench, PlannerKilledDriveRampsToZero) {
   StackOptions o{"planner_killed"};
@@ -155,7 +214,7 @@ TEST(HelmholtzBench, BadSetpointRejected) {
 
   s.sendSetpoint(Vec3(NAN, 0, 1), 10.0, 0.005);  // NaN axis
   s.sendSetpoint(Vec3::UnitX(), 10.0, 1.0);      // 1 T: absurd magnitude
-  s.sendSetpoint(Vec3::UnitX(), -5.0, 0.005);    // negative rotation speed
+  s.sendSetpoint(Vec3::UnitX(), -1e4, 0.005);    // |Omega| far above max_omega (Omega is signed)
   s.sendSetpoint(Vec3::Zero(), 10.0, 0.005);     // no axis
   s.advance(0.3);
   const double after = currentEnvelope(s, 1.0);

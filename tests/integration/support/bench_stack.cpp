@@ -71,6 +71,7 @@ BenchStack::BenchStack(StackOptions options) : opt_(std::move(options)) {
   // Planner: calibrated on the shipped (unscaled) model.
   const DeviceCalibration cal = calibrationFromPlantModel((config_dir / "plant.yaml").string(), "", opt_.field_magnitude);
   weight_ = cal.weight;
+  free_sinking_ = cal.mobility.d11 * cal.weight;
   const std::string cal_yaml = scratch_ + "/swimmer1.yaml";
   saveDeviceCalibration(cal, cal_yaml, "integration test: from the plant model");
   YAML::Node planner = YAML::LoadFile((config_dir / "planner.yaml").string());

@@ -49,6 +49,7 @@ class BenchStack {
   ServiceProcess* planner() { return planner_.get(); }
   const std::string& scratch() const { return scratch_; }
   double plannerWeight() const { return weight_; }
+  double plannerFreeSinkingSpeed() const { return free_sinking_; }  // d11 W [m/s] of the planner's model
 
   // Waits (bounded) until ground truth flows and the planner subscribes to velocity commands.
   void waitReady(double timeout_s = 20.0);
@@ -86,6 +87,7 @@ class BenchStack {
   StackOptions opt_;
   std::string scratch_;
   double weight_ = 0;
+  double free_sinking_ = 0;
   std::unique_ptr<ServiceProcess> plant_, drive_, planner_, localization_;
   std::unique_ptr<dds::Writer<msg::PositionGoal>> goal_;
   std::unique_ptr<dds::Reader<msg::DevicePose>> pose_;

@@ -54,14 +54,11 @@ TEST(Recentre, ParsesPointInMillimetresAndItsDuration) {
   EXPECT_FALSE(sc.segments[0].closed);
 }
 
-TEST(Recentre, DescentCapDefaultsToATenthOfAMillimetrePerSecond) {
-  EXPECT_NEAR(parseScenario(kRecentre, "s.yaml").segments[1].max_descent, 0.1e-3, 1e-15);
-  const Scenario sc = parseScenario(
-      "segments:\n  - {duration: 20, recentre: {position_mm: [0, 0, 0], speed_mm_s: 0.2, max_descent_mm_s: 0.05}}\n", "s.yaml");
-  EXPECT_NEAR(sc.segments[0].max_descent, 0.05e-3, 1e-15);
-  EXPECT_NEAR(sc.segments[0].pathSpeed(), 0.2e-3, 1e-15);  // the cap is applied in flight, on the actual leg
+// Issue 8 removed the descent cap (the planner reverses the spin through zero): the old key is an error now,
+// naming it, so a scenario that still relies on it is not silently flown faster.
+TEST(Recentre, DescentCapKeyIsGone) {
   EXPECT_TRUE(contains(
-      errorOf("segments:\n  - {duration: 20, recentre: {position_mm: [0, 0, 0], speed_mm_s: 0.2, max_descent_mm_s: 0}}\n"),
+      errorOf("segments:\n  - {duration: 20, recentre: {position_mm: [0, 0, 0], speed_mm_s: 0.2, max_descent_mm_s: 0.05}}\n"),
       "max_descent_mm_s"));
 }
 
@@ -136,7 +133,6 @@ TEST(Recentre, ShippedCh2ReCentresSlowlyAndBeforeEachFigure) {
     // A re-centre is often a descent (the open loop drifts mostly vertically): well below free sinking
     // (d11 W = 0.43 mm/s for swimmer1 in the planner's model), where Omega -> 0 and the axis would flip.
     EXPECT_LE(s.pathSpeed(), 0.25e-3) << s.name;
-    EXPECT_LE(s.max_descent, 0.15e-3) << s.name;
     // Long enough to arrive from a few mm away at that speed and settle.
     EXPECT_GE(s.duration, 3e-3 / s.pathSpeed() + 8) << s.name;
     EXPECT_FALSE(s.report) << s.name;

@@ -66,8 +66,9 @@ TEST(SetpointValidation, NamesTheReason) {
   EXPECT_NE(reason([](FieldSetpoint& s) { s.axis = Vec3::Zero(); }).find("unit"), std::string::npos);
   EXPECT_NE(reason([](FieldSetpoint& s) { s.axis = Vec3(0, 0, 1.002); }).find("unit"), std::string::npos);
   EXPECT_EQ(reason([](FieldSetpoint& s) { s.axis = Vec3(0, 0, 1.0009); }), "");
-  EXPECT_NE(reason([](FieldSetpoint& s) { s.angular_velocity = -1; }).find("negative"), std::string::npos);
+  EXPECT_EQ(reason([](FieldSetpoint& s) { s.angular_velocity = -50; }), "");  // signed: the spin sense
   EXPECT_NE(reason([](FieldSetpoint& s) { s.angular_velocity = 1e6; }).find("max_omega"), std::string::npos);
+  EXPECT_NE(reason([](FieldSetpoint& s) { s.angular_velocity = -1e6; }).find("max_omega"), std::string::npos);
   EXPECT_NE(reason([](FieldSetpoint& s) { s.angular_velocity = INFINITY; }).find("not finite"), std::string::npos);
   EXPECT_NE(reason([](FieldSetpoint& s) { s.magnitude = NAN; }).find("magnitude not finite"), std::string::npos);
   EXPECT_NE(reason([](FieldSetpoint& s) { s.magnitude = -1e-3; }).find("negative"), std::string::npos);
@@ -96,7 +97,7 @@ TEST(DriveController, BadSetpointsRejectedOutputUnchanged) {
   };
   with([](FieldSetpoint& s) { s.axis = Vec3(NAN, 0, 1); });
   with([](FieldSetpoint& s) { s.axis = Vec3::Zero(); });
-  with([](FieldSetpoint& s) { s.angular_velocity = -5; });
+  with([](FieldSetpoint& s) { s.angular_velocity = -1e9; });  // signed, but |Omega| above max_omega
   with([](FieldSetpoint& s) { s.angular_velocity = 1e9; });
   with([](FieldSetpoint& s) { s.magnitude = NAN; });
   with([](FieldSetpoint& s) { s.magnitude = -0.001; });
@@ -246,11 +247,27 @@ void checkLimits(double supply_voltage, unsigned seed) {
     FieldSetpoint sp;
     const double r = uni(rng);
     if (k % 50 == 0 || r < 0.02) {
-      sp = rotating(Vec3(gauss(rng), gauss(rng), gauss(rng)), max_omega * uni(rng), max_field * uni(rng));
+      // A random axis in the hemisphere of the present one (as a planner keeps it) and a random Omega >= 0.
+      Vec3 axis(gauss(rng), gauss(rng), gauss(rng));
+      if (axis.dot(rig.drive.synthesizer().axis()) < 0) axis = -axis;
+      sp = rotating(axis, max_omega * uni(rng), max_field * uni(rng));
       if (uni(rng) < 0.3) sp.phase_reference = Vec3(gauss(rng), gauss(rng), gauss(rng));
     } else if (r < 0.05) {
-      // Adversarial: everything at the validation limits, axis flipped, new phase reference every tick.
-      sp = rotating(-last_axis, max_omega, max_field);
+      // Adversarial: everything at the validation limits, new phase reference every tick, and the axis either
+      // flipped (a spin reversal through zero: the plane is kept) or turned by 89 degrees (the largest turn the
+      // synthesiser makes, at max_axis_rate, on top of Omega).
+      // The same field written the other way round, (-axis, -Omega), must also be taken as what it is.
+      const double a = uni(rng);
+      const Vec3 axis = rig.drive.synthesizer().targetAxis();
+      const double sense = rig.drive.synthesizer().targetOmega() < 0 ? -1.0 : 1.0;
+      if (a < 0.4) {
+        sp = rotating(-axis, -sense * max_omega, max_field);                     // the same spin sense
+      } else if (a < 0.6) {
+        sp = rotating(-axis, sense * max_omega, max_field);                      // spin reversal
+      } else {
+        const Vec3 n = axis.unitOrthogonal();
+        sp = rotating(Eigen::AngleAxisd(89.0 * kPi / 180, n) * axis, sense * max_omega, max_field);
+      }
       sp.phase_reference = Vec3(gauss(rng), gauss(rng), gauss(rng));
     } else if (r < 0.06) {
       // Adversarial: the worst axes for each channel (field plane containing the weakest pair).

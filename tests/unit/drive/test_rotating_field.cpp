@@ -63,7 +63,7 @@ TEST(RotatingField, PhaseContinuousUnderRandomTargets) {
     const double w0 = s.omega();
     s.step(dt);
     const double m = std::max(m0, s.magnitude());
-    const double w = std::max(w0, s.omega());
+    const double w = std::max(std::abs(w0), std::abs(s.omega()));
     const double mag_rate = std::max(lim.max_magnitude_rate, lim.ramp_down_rate);
     const double bound = (m * (w + lim.max_axis_rate + lim.max_phase_rate) + mag_rate) * dt;
     const double jump = (s.field() - b0).norm();
@@ -79,6 +79,93 @@ TEST(RotatingField, PhaseContinuousUnderRandomTargets) {
   // The test exercised the limits (not a vacuous pass).
   EXPECT_GT(max_ratio, 0.5);
   EXPECT_GT(steps_with_turns, 5000);
+}
+
+// Issue 8: a reversal of the spin sense ((z, +Omega) -> (-z, +Omega), the same as (z, -Omega)) slews Omega
+// through zero about the same axis: the rotation plane never turns, B and dB/dt are continuous (their changes
+// per step bounded by the slew rates), and the phase is the integral of the signed Omega.
+TEST(RotatingField, SpinReversalSlewsThroughZeroWithThePlaneKept) {
+  const RotatingFieldLimits lim = testLimits();  // max_omega_accel 400 rad/s^2
+  const double dt = 1e-3, b = 0.008, omega = 12.0;
+  for (const bool as_negative_omega : {false, true}) {
+    RotatingFieldSynthesizer s(lim);
+    s.reset(Vec3::UnitZ(), Vec3::UnitX());
+    s.setTarget(Vec3::UnitZ(), omega, b);
+    for (int k = 0; k < 1000; ++k) s.step(dt);
+    ASSERT_DOUBLE_EQ(s.omega(), omega);
+    if (as_negative_omega) {
+      s.setTarget(Vec3::UnitZ(), -omega, b);
+    } else {
+      s.setTarget(-Vec3::UnitZ(), omega, b);  // flipped to (z, -omega): nearer the present axis
+    }
+    EXPECT_EQ(s.targetAxis(), Vec3::UnitZ());
+    EXPECT_DOUBLE_EQ(s.targetOmega(), -omega);
+    double phase = s.phase();
+    Vec3 e = s.direction();
+    Vec3 b_prev = s.field(), rate_prev = s.fieldRate();
+    double w_prev = s.omega();
+    bool crossed = false;
+    for (int k = 0; k < 200; ++k) {
+      s.step(dt);
+      ASSERT_EQ(s.axis(), Vec3::UnitZ()) << "the plane turned at step " << k;
+      ASSERT_LE(std::abs(s.omega() - w_prev), lim.max_omega_accel * dt * (1 + 1e-12));
+      // Phase: trapezoidal integral of the signed Omega, e rotated by it about the fixed axis.
+      const double dphi = 0.5 * (w_prev + s.omega()) * dt;
+      phase += dphi;
+      e = Eigen::AngleAxisd(dphi, Vec3::UnitZ()) * e;
+      ASSERT_NEAR((s.direction() - e).norm(), 0.0, 1e-12);
+      // Continuity: |dB| <= b |Omega| dt, |d(dB/dt)| <= b (alpha + Omega^2) dt.
+      const double w = std::max(std::abs(w_prev), std::abs(s.omega()));
+      ASSERT_LE((s.field() - b_prev).norm(), b * w * dt * (1 + 1e-9));
+      ASSERT_LE((s.fieldRate() - rate_prev).norm(), b * (lim.max_omega_accel + w * w) * dt * (1 + 1e-6));
+      crossed = crossed || (w_prev > 0 && s.omega() <= 0);
+      b_prev = s.field();
+      rate_prev = s.fieldRate();
+      w_prev = s.omega();
+    }
+    EXPECT_TRUE(crossed);
+    EXPECT_DOUBLE_EQ(s.omega(), -omega);  // 24 rad/s at 400 rad/s^2: 60 ms
+    EXPECT_NEAR(s.fieldRate().dot(Vec3::UnitZ().cross(s.field())), -omega * b * b, 1e-12);  // spins backwards
+  }
+}
+
+// Axis hold (issue 8): below hold_below_omega the field swings in its plane with amplitude
+// a = A (1 - |Omega| / hold_below_omega) at f; the axis never moves, the mean rotation over whole swing periods
+// is Omega's, dB/dt stays within the bound the allocator budgets (rotationRateBound), and above the threshold
+// there is no swing at all.
+TEST(RotatingField, AxisHoldSwingsBelowThresholdKeepsTheMeanRotation) {
+  RotatingFieldLimits lim = testLimits();
+  lim.hold_below_omega = 2.0;
+  lim.hold_swing_amplitude = 0.6;
+  lim.hold_swing_frequency = 2.0;
+  const double dt = 1e-3, b = 0.008;
+  for (const double omega : {0.0, 0.5, -1.0, 2.5}) {
+    RotatingFieldSynthesizer s(lim);
+    s.reset(Vec3::UnitZ(), Vec3::UnitX());
+    s.setTarget(Vec3::UnitZ(), omega, b);
+    for (int k = 0; k < 2000; ++k) s.step(dt);  // |B| and the swing amplitude settle
+    const double a = 0.6 * std::max(0.0, 1 - std::abs(omega) / 2.0);
+    EXPECT_NEAR(s.swingAmplitude(), a, 1e-12) << omega;
+    // Unwrapped phase over two swing periods (1 s): the swing adds nothing on average.
+    double unwrapped = 0, lo = 1e9, hi = -1e9;
+    double prev = s.phase();
+    const Vec3 b_start = s.field();
+    for (int k = 0; k < 1000; ++k) {
+      const Vec3 b0 = s.field();
+      s.step(dt);
+      ASSERT_EQ(s.axis(), Vec3::UnitZ());
+      ASSERT_LE((s.field() - b0).norm(), b * s.rotationRateBound() * dt * (1 + 1e-6) + 1e-15);
+      double d = s.phase() - prev;
+      d -= 2 * kPi * std::round(d / (2 * kPi));
+      unwrapped += d;
+      prev = s.phase();
+      lo = std::min(lo, unwrapped - omega * (k + 1) * dt);
+      hi = std::max(hi, unwrapped - omega * (k + 1) * dt);
+    }
+    EXPECT_NEAR(unwrapped, omega * 1.0, 1e-9) << omega;            // whole periods: the mean is Omega's
+    EXPECT_NEAR(hi - lo, 2 * a, 0.01 + 1e-9) << omega;              // the swing's peak to peak
+    if (a == 0) EXPECT_NEAR((s.field() - Eigen::AngleAxisd(omega, Vec3::UnitZ()) * b_start).norm(), 0, 1e-9);
+  }
 }
 
 // A 90 degree axis change takes (pi/2) / max_axis_rate and follows the great circle; e is parallel-transported

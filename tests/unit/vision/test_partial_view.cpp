@@ -132,7 +132,9 @@ TEST(VisionPartialView, ThirdWholeViewStillLocalizes) {
   scene.frames.resize(scene.renderers.size());
   DeviceConfig dev;
   dev.device_id = "swimmer1";
-  Localizer loc(scene.rig.models(), {dev}, LocalizerSettings{}, scene.rig.render);
+  LocalizerSettings settings;
+  settings.gates.workspace_enabled = false;  // the flight ends at x = 13.2 mm, past the default vial wall (12.5 mm)
+  Localizer loc(scene.rig.models(), {dev}, settings, scene.rig.render);
   const CameraModel cam0 = scene.rig.cameras[0].model;
   int cut_frames = 0, measured_cut = 0;
   double sq = 0, worst = 0;

@@ -70,6 +70,9 @@ void RotatingFieldSynthesizer::reset(const Vec3& axis, const Vec3& direction) {
   magnitude_ = 0;
   phase_ = 0;
   phase_correction_ = 0;
+  swing_amplitude_ = 0;
+  swing_time_ = 0;
+  swing_offset_ = 0;
   ramping_ = false;
   ramp_rate_ = limits_.ramp_down_rate;
   target_axis_ = axis_;
@@ -88,9 +91,14 @@ bool RotatingFieldSynthesizer::axisSettled() const { return axis_ == target_axis
 void RotatingFieldSynthesizer::setTarget(const Vec3& axis, double omega, double magnitude) {
   const double n = axis.norm();
   if (std::isfinite(n) && n > 1e-12) target_axis_ = axis / n;
-  if (std::isfinite(omega)) target_omega_ = std::max(0.0, omega);
+  if (std::isfinite(omega)) target_omega_ = omega;
   if (std::isfinite(magnitude)) target_magnitude_ = std::max(0.0, magnitude);
   ramping_ = false;
+  if (!isZero() && target_axis_.dot(axis_) < 0) {
+    // The same field in the representation nearer the present one: reverse the spin, keep the plane.
+    target_axis_ = -target_axis_;
+    target_omega_ = -target_omega_;
+  }
   if (isZero()) {
     // No field to keep continuous: take the axis (and any pending phase correction) at once.
     Vec3 turn_axis;
@@ -161,14 +169,27 @@ void RotatingFieldSynthesizer::step(double dt) {
   // Phase: Omega (trapezoidal, exact for a linear slew) plus the slewed phase-reference correction.
   const double correction = std::clamp(phase_correction_, -limits_.max_phase_rate * dt, limits_.max_phase_rate * dt);
   phase_correction_ -= correction;
-  const double dphi = 0.5 * (omega_before + omega_) * dt + correction;
+  // Axis hold (RotatingFieldLimits::hold_below_omega): the swing's increment joins the phase.
+  double swing = 0;
+  if (limits_.hold_below_omega > 0 || swing_amplitude_ > 0) {
+    const double a_max = limits_.hold_swing_amplitude;
+    const double target =
+        limits_.hold_below_omega > 0 ? a_max * std::max(0.0, 1.0 - std::abs(omega_) / limits_.hold_below_omega) : 0.0;
+    swing_amplitude_ = slew(swing_amplitude_, target, 2.0 * a_max * dt);
+    const double period = 1.0 / limits_.hold_swing_frequency;
+    swing_time_ = std::fmod(swing_time_ + dt, period);
+    const double offset = swing_amplitude_ * std::sin(kTwoPi * limits_.hold_swing_frequency * swing_time_);
+    swing = offset - swing_offset_;
+    swing_offset_ = offset;
+  }
+  const double dphi = 0.5 * (omega_before + omega_) * dt + correction + swing;
   direction_ = Eigen::AngleAxisd(dphi, axis_) * direction_;
   orthonormalise(axis_, direction_);
   phase_ = wrapPhase(phase_ + dphi);
 
   // de/dt = (dphi/dt) x~ x e + (turn rate) n x e: the exact derivative of the composed rotation.
-  const Vec3 w = (omega_ + correction / dt) * axis_ + (turned / dt) * turn_axis;
-  rotation_rate_bound_ = std::abs(omega_ + correction / dt) + turned / dt;
+  const Vec3 w = (omega_ + (correction + swing) / dt) * axis_ + (turned / dt) * turn_axis;
+  rotation_rate_bound_ = std::abs(omega_ + (correction + swing) / dt) + turned / dt;
   updateOutput((magnitude_ - magnitude_before_step_) / dt, w);
 }
 

@@ -6,6 +6,11 @@
 // target, with the in-plane field direction e parallel-transported by the same rotation (seed ch.2 sec.5 (iii):
 // steering commands must be smooth so the swimmer's axis can follow x~); Omega and |B| are slewed; a phase
 // reference is slewed in as an extra rotation about the axis. Pure, allocation-free, no I/O.
+//
+// Omega is signed: (x~, Omega) and (-x~, -Omega) are the same rotating field. A target is taken in the
+// representation nearer the present axis (x~_target . x~ >= 0), so a reversal of the spin sense slews Omega
+// through zero with the rotation plane kept, B and dB/dt continuous, instead of turning the plane over by 180
+// degrees (which would turn a helical swimmer over sideways, issue 8; docs/decisions.md).
 #include "rotamag/util/types.h"
 
 namespace rotamag {
@@ -16,6 +21,15 @@ struct RotatingFieldLimits {
   double max_magnitude_rate = 0.05;      // [T/s] slew of |B| towards a target
   double ramp_down_rate = 0.05;          // [T/s] rampToZero() default rate (watchdog, disable)
   double max_phase_rate = kPi;           // [rad/s] extra rotation about the axis that applies a phase reference
+  // Axis hold at low |Omega| (issue 8): a static field holds the magnet but leaves a helical swimmer free to
+  // turn about the field direction, so near Omega = 0 (a descent at free-sinking speed) its axis wanders. Below
+  // hold_below_omega the field swings back and forth in its plane, phase + a sin(2 pi f t) with
+  // a = hold_swing_amplitude (1 - |Omega| / hold_below_omega): the magnet sweeps the plane, which pins the
+  // helix axis to its normal x~, while the mean rotation (and so the propulsion, linear in Omega) is Omega's.
+  // 0 = off. The amplitude slews at <= 2 hold_swing_amplitude per second, so dB/dt stays continuous.
+  double hold_below_omega = 0;           // [rad/s]
+  double hold_swing_amplitude = 0.6;     // [rad]
+  double hold_swing_frequency = 2.0;     // [Hz]
 };
 
 // Mutable state of one synthesised field. The limits are copied in (const for the object's lifetime).
@@ -28,8 +42,9 @@ class RotatingFieldSynthesizer {
   void reset(const Vec3& axis = Vec3::UnitZ(), const Vec3& direction = Vec3::UnitX());
 
   // New target: unit axis (normalised here; a zero/non-finite axis keeps the previous target axis),
-  // Omega >= 0 [rad/s], magnitude >= 0 [T]. Cancels a ramp to zero. When the output is at exactly zero
-  // magnitude, the axis is taken at once (there is no field to keep continuous); otherwise it is turned to.
+  // signed Omega [rad/s], magnitude >= 0 [T]. Cancels a ramp to zero. When the output is at exactly zero
+  // magnitude, the axis is taken at once as given (there is no field to keep continuous); otherwise the
+  // target is flipped to (-axis, -Omega) if that is nearer the present axis, and the axis is turned to it.
   void setTarget(const Vec3& axis, double omega, double magnitude);
 
   // Phase reference (a non-zero vector): e is to become its projection on the plane normal to the target axis.
@@ -55,13 +70,14 @@ class RotatingFieldSynthesizer {
   // State.
   const Vec3& axis() const { return axis_; }             // unit
   const Vec3& direction() const { return direction_; }   // e: unit, normal to axis
-  double omega() const { return omega_; }
+  double omega() const { return omega_; }               // signed [rad/s]
   double magnitude() const { return magnitude_; }
   double phase() const { return phase_; }                // [rad] in [0, 2 pi): angle of e from the reference
   bool isZero() const { return magnitude_ == 0.0; }
   bool rampingToZero() const { return ramping_; }
   bool axisSettled() const;                              // axis equals the target axis
   double remainingPhaseCorrection() const { return phase_correction_; }
+  double swingAmplitude() const { return swing_amplitude_; }  // [rad] present axis-hold swing
   // |dphi/dt| + axis turn rate of the last step [rad/s]: an upper bound on |de/dt|, the rotation speed the
   // allocator must budget voltage for (>= omega() during phase slews and axis turns).
   double rotationRateBound() const { return rotation_rate_bound_; }
@@ -84,6 +100,9 @@ class RotatingFieldSynthesizer {
   double magnitude_ = 0;
   double phase_ = 0;
   double phase_correction_ = 0;   // [rad] still to be added about the axis (phase reference)
+  double swing_amplitude_ = 0;    // [rad] axis hold: present amplitude
+  double swing_time_ = 0;         // [s] axis hold: time of its sine (wrapped at whole periods)
+  double swing_offset_ = 0;       // [rad] axis hold: a sin(2 pi f t) at the last step
   bool ramping_ = false;
   double ramp_rate_ = 0;
 

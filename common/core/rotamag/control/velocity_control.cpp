@@ -94,6 +94,19 @@ HelicalVelocitySolution solveHelicalVelocity(const Vec3& velocity, const Vec3& g
   return sol;
 }
 
+double helicalOmegaForAxis(const Vec3& velocity, const Vec3& axis, const Vec3& gravity_direction, double weight,
+                           const HelicalMobility& mobility) {
+  requireFinite(velocity, "velocity");
+  requireFinite(axis, "axis");
+  validateMobility(mobility);
+  const Vec3 g_hat = validatedGravityUnit(gravity_direction, weight);
+  const double an = axis.norm();
+  if (an == 0) throw std::invalid_argument("axis must be nonzero");
+  const Vec3 x = axis / an;
+  // d/dOmega |v - v54(x, Omega)|^2 = 0  <=>  x.v = d11 (f.x) + e11 Omega   (eq 54 dotted with x).
+  return (velocity.dot(x) - mobility.d11 * weight * g_hat.dot(x)) / mobility.e11;
+}
+
 Vec3 helicalVelocity(const Vec3& axis, double omega, const Vec3& gravity_direction, double weight,
                      const HelicalMobility& mobility) {
   requireFinite(axis, "axis");

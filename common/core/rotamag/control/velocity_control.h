@@ -29,6 +29,13 @@ struct HelicalVelocitySolution {
 HelicalVelocitySolution solveHelicalVelocity(const Vec3& velocity, const Vec3& gravity_direction, double weight,
                                              const HelicalMobility& mobility);
 
+// The signed Omega that brings eq 54 closest to `velocity` (least squares) with the rotation axis held at
+// `axis` (unit): Omega = (v.x~ - d11 f.x~) / e11, eq 54 projected on x~. Exact (zero residual) when `axis` is
+// +-(v - d22 f)^; otherwise the residual is the part of v - d22 f normal to the axis. Used while the axis is
+// still turning, and at the non-unique point v = d22 f, where every axis solves eq 54 with this Omega.
+double helicalOmegaForAxis(const Vec3& velocity, const Vec3& axis, const Vec3& gravity_direction, double weight,
+                           const HelicalMobility& mobility);
+
 // Forward model, eq 54: velocity produced by rotation about `axis` at `omega`.
 Vec3 helicalVelocity(const Vec3& axis, double omega, const Vec3& gravity_direction, double weight,
                      const HelicalMobility& mobility);

@@ -235,8 +235,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& origin, 
         // on the drift, so the segment needs a duration; it is not a figure, so not in the table by default.
         const YAML::Node rn = n["recentre"];
         if (!rn.IsMap()) ctx.fail(rn, where + ".recentre", "must be {position_mm: [x, y, z], speed_mm_s: v}");
-        ctx.checkKeys(rn, where + ".recentre", {"position_mm", "speed_mm_s", "max_descent_mm_s"});
-        if (rn["max_descent_mm_s"]) s.max_descent = ctx.positive(rn["max_descent_mm_s"], where + ".recentre.max_descent_mm_s", false) * 1e-3;
+        ctx.checkKeys(rn, where + ".recentre", {"position_mm", "speed_mm_s"});
         YAML::Node point, list;
         for (const char* k : {"position_mm", "speed_mm_s"}) {
           if (rn[k]) point[k] = rn[k];

@@ -60,9 +60,6 @@ struct Segment {
   bool hold = false;                 // closed: hold the position at the segment start
   std::vector<PathPoint> path;       // closed, not hold: waypoints relative to the start position
   bool recentre = false;             // closed: path = one point relative to the scenario's start position
-  // recentre: cap on the descending part of its speed [m/s]. A descent near free sinking needs Omega -> 0,
-  // where the swimmer's axis is barely held and the feedback overshoots (docs/bench.md).
-  double max_descent = 0.1e-3;
   double expected_duration = 0;      // closed path: sum of leg length / leg speed [s] (hold: 0)
 
   double end() const { return start + duration; }

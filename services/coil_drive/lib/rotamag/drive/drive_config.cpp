@@ -35,6 +35,9 @@ RotatingFieldLimits DriveConfig::synthesisLimits() const {
   l.max_magnitude_rate = max_magnitude_rate;
   l.ramp_down_rate = ramp_down_rate;
   l.max_phase_rate = max_phase_rate;
+  l.hold_below_omega = hold_below_omega;
+  l.hold_swing_amplitude = hold_swing_amplitude;
+  l.hold_swing_frequency = hold_swing_frequency;
   return l;
 }
 
@@ -57,6 +60,13 @@ void validate(const DriveConfig& c, const std::string& src) {
   positive(c.max_omega_accel, "max_omega_accel");
   positive(c.max_magnitude_rate, "max_magnitude_rate");
   positive(c.max_phase_rate, "max_phase_rate");
+  check(std::isfinite(c.hold_below_omega) && c.hold_below_omega >= 0, src, "axis_hold.below_omega",
+        "must be finite and >= 0 (0 = off; got " + num(c.hold_below_omega) + ")");
+  check(std::isfinite(c.hold_swing_amplitude) && c.hold_swing_amplitude > 0 && c.hold_swing_amplitude <= kPi / 2, src,
+        "axis_hold.swing_amplitude", "must be in (0, pi/2] rad (got " + num(c.hold_swing_amplitude) + ")");
+  check(std::isfinite(c.hold_swing_frequency) && c.hold_swing_frequency > 0 && c.hold_swing_frequency <= c.rate_hz / 20,
+        src, "axis_hold.swing_frequency",
+        "must be in (0, rate_hz / 20] Hz (got " + num(c.hold_swing_frequency) + ")");
   check(std::isfinite(c.max_omega) && c.max_omega >= 0, src, "max_omega", "must be finite and >= 0 (got " + num(c.max_omega) + ")");
   positive(c.max_field, "max_field");
   check(c.max_field <= 1.0, src, "max_field", "must be <= 1 T (got " + num(c.max_field) + "; units are tesla)");
@@ -91,7 +101,7 @@ DriveConfig loadDriveConfig(const std::string& path) {
   r.onlyKeys(root, "",
              {"port", "rate_hz", "status_rate_hz", "watchdog_timeout", "ramp_down_rate", "shutdown_ramp_time",
               "max_axis_rate", "max_omega_accel", "max_magnitude_rate", "max_phase_rate", "max_omega", "max_field",
-              "allocation_margin", "start_enabled", "comedi"});
+              "allocation_margin", "start_enabled", "axis_hold", "comedi"});
   c.port = r.string(root, "", "port", c.port);
   c.rate_hz = r.number(root, "", "rate_hz", c.rate_hz);
   c.status_rate_hz = r.number(root, "", "status_rate_hz", c.status_rate_hz);
@@ -106,6 +116,13 @@ DriveConfig loadDriveConfig(const std::string& path) {
   c.max_field = r.number(root, "", "max_field", c.max_field);
   c.allocation_margin = r.number(root, "", "allocation_margin", c.allocation_margin);
   c.start_enabled = r.boolean(root, "", "start_enabled", c.start_enabled);
+  const YAML::Node ah = root["axis_hold"];
+  if (ah.IsDefined() && !ah.IsNull()) {
+    r.onlyKeys(ah, "axis_hold", {"below_omega", "swing_amplitude", "swing_frequency"});
+    c.hold_below_omega = r.number(ah, "axis_hold", "below_omega", c.hold_below_omega);
+    c.hold_swing_amplitude = r.number(ah, "axis_hold", "swing_amplitude", c.hold_swing_amplitude);
+    c.hold_swing_frequency = r.number(ah, "axis_hold", "swing_frequency", c.hold_swing_frequency);
+  }
   const YAML::Node cm = root["comedi"];
   if (cm.IsDefined() && !cm.IsNull()) {
     r.onlyKeys(cm, "comedi", {"device", "subdevice", "channels", "range", "voltage_range", "volts_per_amp", "offset_volts"});

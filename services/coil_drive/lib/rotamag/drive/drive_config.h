@@ -30,6 +30,9 @@ struct DriveConfig {
   double max_omega_accel = 2 * kPi * 60;  // [rad/s^2]
   double max_magnitude_rate = 0.02;  // [T/s]
   double max_phase_rate = kPi;       // [rad/s] slew of a phase reference
+  double hold_below_omega = 0;       // [rad/s] axis hold below this |Omega| (RotatingFieldLimits); 0 = off
+  double hold_swing_amplitude = 0.6; // [rad]
+  double hold_swing_frequency = 2.0; // [Hz]
   double max_omega = 2 * kPi * 30;   // [rad/s] setpoints above are rejected
   double max_field = 0.012;          // [T] setpoints above are rejected
   double allocation_margin = 0.98;   // fraction of the current/voltage limits the allocator may use

@@ -121,7 +121,7 @@ SetpointResult DriveController::applySetpoint(const FieldSetpoint& sp, double no
 
   RotatingAllocation grant;
   try {
-    grant = allocateRotating(allocator_, axis, sp.angular_velocity, sp.magnitude);
+    grant = allocateRotating(allocator_, axis, std::abs(sp.angular_velocity), sp.magnitude);  // voltage needs |Omega|
   } catch (const std::exception& e) {
     ++status_.rejected_setpoints;
     --status_.accepted_setpoints;

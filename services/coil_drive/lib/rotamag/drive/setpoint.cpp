@@ -28,10 +28,10 @@ std::string validateSetpoint(const FieldSetpoint& sp, const SetpointLimits& limi
   if (!(std::abs(n - 1.0) <= kAxisNormTolerance))
     return "axis not a unit vector (|axis| = " + numText(n) + ", allowed 1 +- " + numText(kAxisNormTolerance) + ")";
   if (!std::isfinite(sp.angular_velocity)) return "angular_velocity not finite: " + numText(sp.angular_velocity);
-  if (sp.angular_velocity < 0)
-    return "angular_velocity negative (" + numText(sp.angular_velocity) + " rad/s; the sign goes in the axis)";
-  if (sp.angular_velocity > limits.max_omega)
-    return "angular_velocity " + numText(sp.angular_velocity) + " rad/s above max_omega " + numText(limits.max_omega);
+  // Signed: (axis, -Omega) is the field of (-axis, Omega); the bound is on the rotation speed |Omega|.
+  if (std::abs(sp.angular_velocity) > limits.max_omega)
+    return "|angular_velocity| " + numText(std::abs(sp.angular_velocity)) + " rad/s above max_omega " +
+           numText(limits.max_omega);
   if (!std::isfinite(sp.magnitude)) return "magnitude not finite: " + numText(sp.magnitude);
   if (sp.magnitude < 0) return "magnitude negative: " + numText(sp.magnitude) + " T";
   if (sp.magnitude > limits.max_field)

@@ -11,7 +11,7 @@ namespace rotamag::drive {
 struct FieldSetpoint {
   std::string device_id;               // informational, <= kMaxDeviceIdLength characters
   Vec3 axis = Vec3::UnitZ();           // unit rotation axis x~ (world)
-  double angular_velocity = 0;         // Omega [rad/s], >= 0 (sign carried by the axis)
+  double angular_velocity = 0;         // Omega [rad/s], signed: (axis, -Omega) = (-axis, Omega)
   double magnitude = 0;                // |B| [T]
   Vec3 phase_reference = Vec3::Zero(); // zero = keep the current phase
   bool enable = true;                  // false = ramp to zero and hold

@@ -36,6 +36,7 @@ void DeviceCalibration::validate(const std::string& where) const {
   if (!gravity_direction.allFinite() || gravity_direction.norm() < 1e-9) bad("gravity_direction must be a non-zero vector");
   if (!(step_out_frequency > 0) || !std::isfinite(step_out_frequency)) bad("step_out_frequency must be finite and > 0");
   if (!(field_magnitude > 0) || !std::isfinite(field_magnitude)) bad("field_magnitude must be finite and > 0");
+  if (!(max_axis_rate >= 0) || !std::isfinite(max_axis_rate)) bad("max_axis_rate must be finite and >= 0");
 }
 
 DeviceCalibration loadDeviceCalibration(const std::string& path) {
@@ -60,6 +61,7 @@ DeviceCalibration loadDeviceCalibration(const std::string& path) {
   }
   c.step_out_frequency = positive(root, "step_out_frequency", path);
   c.field_magnitude = positive(root, "field_magnitude", path);
+  if (root["max_axis_rate"]) c.max_axis_rate = positive(root, "max_axis_rate", path);
   if (root["source"]) c.source = root["source"].as<std::string>();
   c.validate(path);
   c.gravity_direction.normalize();
@@ -84,6 +86,7 @@ void saveDeviceCalibration(const DeviceCalibration& c, const std::string& path, 
      << c.gravity_direction.z() << "]\n";
   os << "step_out_frequency: " << c.step_out_frequency << "   # rad/s\n";
   os << "field_magnitude: " << c.field_magnitude << "     # T\n";
+  if (c.max_axis_rate > 0) os << "max_axis_rate: " << c.max_axis_rate << "   # rad/s\n";
   os << "source: " << (c.source.empty() ? "unknown" : c.source) << "\n";
   std::ofstream f(path);
   if (!f) throw ConfigError(path + ": cannot write calibration file");

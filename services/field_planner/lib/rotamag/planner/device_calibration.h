@@ -14,6 +14,8 @@ struct DeviceCalibration {
   Vec3 gravity_direction = Vec3(0, 0, -1);         // g^ (unit)
   double step_out_frequency = 0;                   // [rad/s]: the planner never commands Omega above it
   double field_magnitude = 0.005;                  // [T] rotating-field magnitude to drive this device with
+  double max_axis_rate = 0;                        // [rad/s] optional (0 = planner.yaml limits): how fast x~ may
+                                                   // turn for this device's axis to follow it (calibration)
   std::string source;                              // "model", "measured", "seed", ... (informational)
 
   void validate(const std::string& where) const;   // throws rotamag::ConfigError

@@ -21,11 +21,12 @@ PlannerConfig loadPlannerConfig(const std::string& path) {
   c.rate_hz = r.positive(root, "", "rate_hz", c.rate_hz);
   const YAML::Node lim = root["limits"];
   if (lim.IsDefined() && !lim.IsNull()) {
-    r.onlyKeys(lim, "limits", {"max_speed", "max_acceleration", "step_out_margin"});
+    r.onlyKeys(lim, "limits", {"max_speed", "max_acceleration", "step_out_margin", "max_axis_rate"});
   }
   c.limits.max_speed = r.positive(lim, "limits", "max_speed", c.limits.max_speed);
   c.limits.max_acceleration = r.positive(lim, "limits", "max_acceleration", c.limits.max_acceleration);
   c.limits.step_out_margin = r.positive(lim, "limits", "step_out_margin", c.limits.step_out_margin);
+  c.limits.max_axis_rate = r.positive(lim, "limits", "max_axis_rate", c.limits.max_axis_rate);
   if (c.limits.step_out_margin > 1) r.fail(lim["step_out_margin"], "limits.step_out_margin", "must be <= 1");
 
   const YAML::Node cl = root["closed_loop"];

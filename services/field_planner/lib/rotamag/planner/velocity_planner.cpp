@@ -4,14 +4,31 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/Geometry>
+
 namespace rotamag {
+
+namespace {
+
+// One great-circle turn of `axis` towards `target` by at most `max_angle` [rad] (both unit, angle <= 90 deg).
+Vec3 turnTowards(const Vec3& axis, const Vec3& target, double max_angle) {
+  const Vec3 c = axis.cross(target);
+  const double s = c.norm();
+  const double angle = std::atan2(s, axis.dot(target));
+  if (angle <= max_angle || s < 1e-15) return target;
+  return (Eigen::AngleAxisd(max_angle, c / s) * axis).normalized();
+}
+
+}  // namespace
 
 VelocityPlanner::VelocityPlanner(DeviceCalibration calibration, PlannerLimits limits)
     : cal_(std::move(calibration)), limits_(limits) {
   cal_.validate("planner calibration for '" + cal_.device_id + "'");
   if (!(limits_.max_speed > 0) || !(limits_.max_acceleration > 0) || !(limits_.step_out_margin > 0) ||
-      limits_.step_out_margin > 1.0)
-    throw std::invalid_argument("planner limits: max_speed, max_acceleration > 0 and 0 < step_out_margin <= 1");
+      limits_.step_out_margin > 1.0 || !(limits_.max_axis_rate > 0) || !std::isfinite(limits_.max_axis_rate))
+    throw std::invalid_argument(
+        "planner limits: max_speed, max_acceleration, max_axis_rate > 0 and 0 < step_out_margin <= 1");
+  max_axis_rate_ = cal_.max_axis_rate > 0 ? cal_.max_axis_rate : limits_.max_axis_rate;
 }
 
 void VelocityPlanner::setRequestedVelocity(const Vec3& velocity) {
@@ -27,12 +44,24 @@ void VelocityPlanner::setRequestedVelocity(const Vec3& velocity) {
 void VelocityPlanner::stop() {
   out_ = PlannerOutput{};
   smoothed_.setZero();
+  have_axis_ = false;
 }
 
 double VelocityPlanner::omegaFor(const Vec3& v, Vec3* axis) const {
   const HelicalVelocitySolution s = solveHelicalVelocity(v, cal_.gravity_direction, cal_.weight, cal_.mobility);
   if (axis) *axis = s.axis;
   return s.omega;
+}
+
+Vec3 VelocityPlanner::solutionAxisNear(const Vec3& v) const {
+  const HelicalVelocitySolution s = solveHelicalVelocity(v, cal_.gravity_direction, cal_.weight, cal_.mobility);
+  if (!have_axis_) return s.axis;
+  if (s.axis_arbitrary) return axis_;  // v = d22 f: every axis solves eq 54, keep the present one
+  return s.axis.dot(axis_) < 0 ? Vec3(-s.axis) : s.axis;
+}
+
+double VelocityPlanner::omegaAbout(const Vec3& v, const Vec3& axis) const {
+  return helicalOmegaForAxis(v, axis, cal_.gravity_direction, cal_.weight, cal_.mobility);
 }
 
 const PlannerOutput& VelocityPlanner::step(double dt) {
@@ -44,38 +73,41 @@ const PlannerOutput& VelocityPlanner::step(double dt) {
   const double max_step = limits_.max_acceleration * dt;
   smoothed_ += (delta.norm() <= max_step) ? delta : Vec3(delta.normalized() * max_step);
 
-  // ch.2 sec.3 algorithm (eq 54 solved for x~, Omega).
-  Vec3 axis;
-  const double omega = omegaFor(smoothed_, &axis);
-  out_.omega_unlimited = omega;
+  // Step-out guard (ch.2 sec.5 (i)) on the solution: scale the velocity down, keeping its direction, until
+  // |Omega| fits (bisection on the scale; s = 0 is hover). Above step-out the swimmer loses synchrony.
   const double omega_max = limits_.step_out_margin * cal_.step_out_frequency;
-
-  if (omega <= omega_max) {
-    out_.commanded_velocity = smoothed_;
-    out_.axis = axis;
-    out_.omega = omega;
-    out_.step_out_limited = false;
-    return out_;
+  Vec3 target_velocity = smoothed_;
+  out_.step_out_limited = false;
+  if (omegaFor(smoothed_, nullptr) > omega_max) {
+    out_.step_out_limited = true;
+    if (omegaFor(Vec3::Zero(), nullptr) > omega_max) {
+      target_velocity.setZero();  // even hovering needs more: spin as fast as allowed about the hover axis
+    } else {
+      double lo = 0.0, hi = 1.0;
+      for (int i = 0; i < 40; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        (omegaFor(mid * smoothed_, nullptr) <= omega_max ? lo : hi) = mid;
+      }
+      target_velocity = lo * smoothed_;
+    }
   }
 
-  // Step-out guard: scale the velocity down, keeping its direction, until Omega fits (bisection on the
-  // scale; s = 0 is hover). Above step-out the swimmer would lose synchrony and the model would not hold.
-  out_.step_out_limited = true;
-  Vec3 hover_axis;
-  if (omegaFor(Vec3::Zero(), &hover_axis) > omega_max) {
-    // Even hovering needs more than the step-out frequency: spin as fast as allowed about the hover axis.
-    out_.commanded_velocity.setZero();
-    out_.axis = hover_axis;
-    out_.omega = omega_max;
-    return out_;
+  // ch.2 sec.3 algorithm (eq 54 solved for x~, Omega), in the representation continuous with the last step;
+  // the axis turns at a bounded rate, Omega is the best for the axis as it is.
+  const Vec3 target_axis = solutionAxisNear(target_velocity);
+  axis_ = have_axis_ ? turnTowards(axis_, target_axis, max_axis_rate_ * dt) : target_axis;
+  have_axis_ = true;
+  out_.axis_settled = axis_ == target_axis;
+  out_.axis = axis_;
+  out_.omega_unlimited = omegaAbout(smoothed_, axis_);
+  double omega = omegaAbout(target_velocity, axis_);
+  if (std::abs(omega) > omega_max) {  // while turning the best Omega may exceed the guard: clamp it
+    omega = std::copysign(omega_max, omega);
+    out_.step_out_limited = true;
   }
-  double lo = 0.0, hi = 1.0;
-  for (int i = 0; i < 40; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (omegaFor(mid * smoothed_, nullptr) <= omega_max ? lo : hi) = mid;
-  }
-  out_.commanded_velocity = lo * smoothed_;
-  out_.omega = omegaFor(out_.commanded_velocity, &out_.axis);
+  out_.omega = omega;
+  out_.commanded_velocity = target_velocity;
+  out_.model_velocity = helicalVelocity(axis_, omega, cal_.gravity_direction, cal_.weight, cal_.mobility);
   return out_;
 }
 

@@ -124,9 +124,61 @@ bool DeviceEstimator::estimate(const Observation* obs, int n, const CentroidMode
     sign_weight[i] = b.anisotropy * b.sign_confidence;
     q += settings_.plane_weight * b.anisotropy * b.anisotropy * normal * normal.transpose() + proj;
   }
-  double best_cost = std::numeric_limits<double>::infinity(), best_curv = 0;
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();
-  for (int mask = 0; mask < (1 << n); ++mask) {
+  // 3. O_h for an axis: minimise sum_i e_i^T A_i e_i, e_i = (I - r_i r_i^T)(O + offset_i - C_i) the miss of ray
+  // i at the device, A_i the inverse of the centroid's model covariance there (roll variance along and across
+  // the projected axis, plus the pixel floor). Returns chi^2 (infinite if degenerate).
+  double floor2[kMaxCameras];
+  for (int i = 0; i < n; ++i) {
+    const int c = obs[i].camera;
+    const double depth = (first - centre_[c]).norm();
+    const double floor_m = settings_.pixel_sigma_floor * depth / (0.5 * (cameras_[c].fx() + cameras_[c].fy()));
+    floor2[i] = floor_m * floor_m;
+  }
+  Eigen::Vector3d offset[kMaxCameras];
+  Eigen::Matrix3d weight[kMaxCameras];
+  Eigen::Matrix3d a_sum;
+  auto solvePosition = [&](const Eigen::Vector3d& x, Eigen::Vector3d& position) {
+    a_sum.setZero();
+    Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+    for (int i = 0; i < n; ++i) {
+      const int c = obs[i].camera;
+      const double cos_a = x.dot(ray[i]);
+      Eigen::Vector3d w = ray[i].cross(x);
+      if (w.norm() < 1e-3) w = ray[i].unitOrthogonal();
+      w.normalize();
+      const Eigen::Vector3d v = w.cross(ray[i]);
+      weight[i] = v * v.transpose() / (floor2[i] + model.alongVariance(cos_a)) +
+                  w * w.transpose() / (floor2[i] + model.perpendicularVariance(cos_a));
+      offset[i] = centroidOffset(model, ray[i], x);
+      a_sum += weight[i];
+      rhs += weight[i] * (centre_[c] - offset[i]);
+    }
+    const Eigen::FullPivLU<Eigen::Matrix3d> lu(a_sum);
+    if (!lu.isInvertible()) return std::numeric_limits<double>::infinity();
+    position = lu.solve(rhs);
+    double chi2 = 0;
+    for (int i = 0; i < n; ++i) {
+      const int c = obs[i].camera;
+      const Eigen::Vector3d e = (Eigen::Matrix3d::Identity() - ray[i] * ray[i].transpose()) *
+                                (position + offset[i] - centre_[c]);
+      chi2 += e.dot(weight[i] * e);
+    }
+    return chi2;
+  };
+
+  // Every head-side hypothesis: its axis (planes + extents), then its O_h. A view that sees the axis
+  // foreshortened (nearly end-on) barely tells which way its image axis points, and with both planes nearly
+  // the same (an axis near the plane both cameras share) the extents leave the sign of that view's component
+  // open; the hypotheses then differ in where they put the head and the helix's chiral offset, so only the
+  // right one makes all centroid rays meet: the centroid consistency (chi^2) decides.
+  // Axis cost of every hypothesis first (cheap); then, cheapest first, add the chi^2 term (>= 0) until no
+  // remaining hypothesis's axis cost alone can beat the best total, so a clear head end costs one O_h fit.
+  constexpr int kMaxMasks = 1 << kMaxCameras;
+  double mask_cost[kMaxMasks], mask_curv[kMaxMasks];
+  Eigen::Vector3d mask_axis[kMaxMasks];
+  int order[kMaxMasks];
+  const int masks = 1 << n;
+  for (int mask = 0; mask < masks; ++mask) {
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
     double penalty = 0;
     for (int i = 0; i < n; ++i) {
@@ -139,61 +191,53 @@ bool DeviceEstimator::estimate(const Observation* obs, int n, const CentroidMode
     double cost = d.dot(q * d) - 2 * g.dot(d) + penalty;
     for (int i = 0; i < n; ++i) cost += across[i].squaredNorm();
     if (prior_axis) cost += settings_.prior_penalty * (1 - d.dot(*prior_axis));
+    mask_cost[mask] = cost;
+    mask_curv[mask] = curv;
+    mask_axis[mask] = d;
+    order[mask] = mask;
+  }
+  std::sort(order, order + masks, [&](int a, int b) { return mask_cost[a] < mask_cost[b]; });
+  double best_cost = std::numeric_limits<double>::infinity(), best_curv = 0;
+  Eigen::Vector3d axis = mask_axis[order[0]];
+  for (int k = 0; k < masks; ++k) {
+    const int mask = order[k];
+    if (mask_cost[mask] >= best_cost) break;
+    double cost = mask_cost[mask];
+    if (settings_.consistency_weight > 0) {
+      Eigen::Vector3d p;
+      const double chi2 = solvePosition(mask_axis[mask], p);
+      if (!std::isfinite(chi2)) continue;
+      cost += settings_.consistency_weight * chi2;
+    }
     if (cost < best_cost) {
       best_cost = cost;
-      axis = d;
-      best_curv = curv;
+      axis = mask_axis[mask];
+      best_curv = mask_curv[mask];
     }
   }
   const double strength = std::max(best_curv, 0.0) + 1e-12;
   out.axis_valid = true;
   out.sign_confidence = 0;
   {
-    double vote = 0, weight = 0;
+    double vote = 0, weight_sum = 0;
     for (int i = 0; i < n; ++i) {
       vote += sign_weight[i] * across[i].dot(axis);
-      weight += sign_weight[i] * across[i].norm();
+      weight_sum += sign_weight[i] * across[i].norm();
     }
-    out.sign_confidence = weight > 0 ? std::clamp(vote / weight, 0.0, 1.0) : 0.0;
+    out.sign_confidence = weight_sum > 0 ? std::clamp(vote / weight_sum, 0.0, 1.0) : 0.0;
   }
   out.axis = axis;
 
-  // 3. O_h: minimise sum_i e_i^T A_i e_i, e_i = (I - r_i r_i^T)(O + offset_i - C_i) the miss of ray i at the
-  // device, A_i the inverse of the centroid's model covariance there (roll variance along and across the
-  // projected axis, plus the pixel floor).
-  Eigen::Matrix3d a_sum = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
-  Eigen::Vector3d offset[kMaxCameras];
-  Eigen::Matrix3d weight[kMaxCameras];
-  for (int i = 0; i < n; ++i) {
-    const int c = obs[i].camera;
-    const double depth = (first - centre_[c]).norm();
-    const double floor_m = settings_.pixel_sigma_floor * depth / (0.5 * (cameras_[c].fx() + cameras_[c].fy()));
-    const double cos_a = axis.dot(ray[i]);
-    Eigen::Vector3d w = ray[i].cross(axis);
-    if (w.norm() < 1e-3) w = ray[i].unitOrthogonal();
-    w.normalize();
-    const Eigen::Vector3d v = w.cross(ray[i]);
-    weight[i] = v * v.transpose() / (floor_m * floor_m + model.alongVariance(cos_a)) +
-                w * w.transpose() / (floor_m * floor_m + model.perpendicularVariance(cos_a));
-    offset[i] = centroidOffset(model, ray[i], axis);
-    a_sum += weight[i];
-    rhs += weight[i] * (centre_[c] - offset[i]);
-  }
-  const Eigen::FullPivLU<Eigen::Matrix3d> lu(a_sum);
-  if (!lu.isInvertible()) return false;
-  out.position = lu.solve(rhs);
+  const double chi2 = solvePosition(axis, out.position);
+  if (!std::isfinite(chi2)) return false;
 
   // 4. Residuals and covariance: the model covariance, inflated when the residuals say it is optimistic.
-  double sq = 0, chi2 = 0;
+  double sq = 0;
   for (int i = 0; i < n; ++i) {
     const Blob& b = *obs[i].blob;
     const int c = obs[i].camera;
     const cv::Point2d pred = cameras_[c].project(out.position + offset[i]);
     sq += (pred.x - b.centroid.x) * (pred.x - b.centroid.x) + (pred.y - b.centroid.y) * (pred.y - b.centroid.y);
-    const Eigen::Vector3d e = (Eigen::Matrix3d::Identity() - ray[i] * ray[i].transpose()) *
-                              (out.position + offset[i] - centre_[c]);
-    chi2 += e.dot(weight[i] * e);
   }
   out.cameras = n;
   out.rms_px = std::sqrt(sq / n);

@@ -32,6 +32,7 @@ struct EstimatorSettings {
   double sign_penalty = 1.0;          // cost of contradicting a clearly visible head end
   double prior_penalty = 1.0;         // cost (times 1 - d . prior) of turning away from the previous axis
   double min_axis_strength = 0.05;    // curvature needed across the axis to call it determined
+  double consistency_weight = 0.05;   // cost per unit chi^2 of the centroid rays when choosing the head sides
 };
 
 struct Observation {

@@ -1,5 +1,8 @@
 #include "rotamag/vision/localization_config.h"
 
+#include <cmath>
+#include <string>
+
 #include "rotamag/config/yaml_reader.h"
 
 namespace rotamag::vision {
@@ -8,7 +11,7 @@ LocalizationConfig loadLocalizationConfig(const std::string& path) {
   const YamlReader r(path);
   const YAML::Node root = loadYamlFile(path);
   r.onlyKeys(root, "", {"source", "cameras_file", "use_calibration_topic", "devices", "segmentation", "stereo",
-                        "tracker", "grouping", "video"});
+                        "tracker", "pose_gates", "grouping", "video"});
   LocalizationConfig cfg;
   const std::string source = r.string(root, "", "source", "dds");
   if (source == "dds") cfg.source = FrameSource::kDds;
@@ -58,11 +61,12 @@ LocalizationConfig loadLocalizationConfig(const std::string& path) {
   }
   if (const YAML::Node n = root["stereo"]; n.IsDefined()) {
     const std::string c = "stereo";
-    r.onlyKeys(n, c, {"max_reprojection_px", "pixel_sigma_floor", "axis_sigma", "gate_px"});
+    r.onlyKeys(n, c, {"max_reprojection_px", "pixel_sigma_floor", "axis_sigma", "gate_px", "consistency_weight"});
     s.max_reprojection_px = r.number(n, c, "max_reprojection_px", s.max_reprojection_px, 0.1, 100);
     s.estimator.pixel_sigma_floor = r.number(n, c, "pixel_sigma_floor", s.estimator.pixel_sigma_floor, 0.01, 20);
     s.estimator.axis_sigma = r.number(n, c, "axis_sigma", s.estimator.axis_sigma, 1e-4, 1);
     s.gate_px = r.number(n, c, "gate_px", s.gate_px, 1, 500);
+    s.estimator.consistency_weight = r.number(n, c, "consistency_weight", s.estimator.consistency_weight, 0, 10);
   }
   if (const YAML::Node n = root["tracker"]; n.IsDefined()) {
     const std::string c = "tracker";
@@ -77,6 +81,33 @@ LocalizationConfig loadLocalizationConfig(const std::string& path) {
     t.max_tentative_misses = r.integer(n, c, "max_tentative_misses", t.max_tentative_misses, 0, 1000);
     t.max_coast_time = r.number(n, c, "max_coast_time", t.max_coast_time, 0, 3600);
     s.publish_coasting = r.boolean(n, c, "publish_coasting", s.publish_coasting);
+  }
+  if (const YAML::Node n = root["pose_gates"]; n.IsDefined()) {
+    const std::string c = "pose_gates";
+    r.requireMap(n, c);
+    r.onlyKeys(n, c, {"workspace_min", "workspace_max", "max_speed", "jump_margin"});
+    auto& gt = s.gates;
+    const bool has_min = r.has(n, "workspace_min"), has_max = r.has(n, "workspace_max");
+    if (has_min != has_max)
+      r.fail(n, c + (has_min ? ".workspace_max" : ".workspace_min"), "workspace_min and workspace_max go together");
+    if (has_min) {
+      const Eigen::Vector3d lo = r.vec3(n, c, "workspace_min", gt.workspace_min);
+      const Eigen::Vector3d hi = r.vec3(n, c, "workspace_max", gt.workspace_max);
+      for (int i = 0; i < 3; ++i) {
+        if (std::abs(lo[i]) > 1.0 || std::abs(hi[i]) > 1.0)
+          r.fail(n[std::abs(lo[i]) > 1.0 ? "workspace_min" : "workspace_max"], c + ".workspace",
+                 "bounds are in metres and must lie within +-1 m");
+        if (!(lo[i] < hi[i]))
+          r.fail(n["workspace_max"], c + ".workspace_max",
+                 std::string("must exceed workspace_min on ") + "xyz"[i] + " (" + std::to_string(lo[i]) +
+                     " >= " + std::to_string(hi[i]) + ")");
+      }
+      gt.workspace_min = lo;
+      gt.workspace_max = hi;
+    }
+    // No zero or negative speed: a gate that rejects every motion would silently stop the localization.
+    gt.max_speed = r.number(n, c, "max_speed", gt.max_speed, 1e-6, 1.0);
+    gt.jump_margin = r.number(n, c, "jump_margin", gt.jump_margin, 0.0, 0.01);
   }
   if (const YAML::Node n = root["grouping"]; n.IsDefined()) {
     r.onlyKeys(n, "grouping", {"timeout"});

@@ -22,6 +22,18 @@ std::vector<DeviceSlot> slotsOf(const std::vector<DeviceConfig>& devices) {
 
 }  // namespace
 
+void PoseGateSettings::validate() const {
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(workspace_min[i]) || !std::isfinite(workspace_max[i]))
+      throw ConfigError("pose gates: workspace bounds must be finite");
+    if (!(workspace_min[i] < workspace_max[i]))
+      throw ConfigError("pose gates: workspace_min must be below workspace_max on every axis (axis " +
+                        std::to_string(i) + ")");
+  }
+  if (!std::isfinite(max_speed)) throw ConfigError("pose gates: max_speed must be finite");
+  if (!std::isfinite(jump_margin) || jump_margin < 0) throw ConfigError("pose gates: jump_margin must be >= 0");
+}
+
 Localizer::Localizer(std::vector<CameraModel> cameras, std::vector<DeviceConfig> devices,
                      const LocalizerSettings& settings, const RenderSettings& render)
     : cameras_(std::move(cameras)),
@@ -31,6 +43,7 @@ Localizer::Localizer(std::vector<CameraModel> cameras, std::vector<DeviceConfig>
       tracker_(settings.tracker, slotsOf(devices_)) {
   if (cameras_.size() < 2) throw ConfigError("localization needs at least two cameras (stereo)");
   for (const auto& c : cameras_) c.validate();
+  settings_.gates.validate();
   if (devices_.empty()) throw ConfigError("localization needs at least one device");
   for (const auto& d : devices_) {
     d.geometry.validate();
@@ -52,6 +65,7 @@ Localizer::Localizer(std::vector<CameraModel> cameras, std::vector<DeviceConfig>
   blob_used_.resize(nc);
   obs_.reserve(nc);
   poses_.reserve(16);
+  device_published_.resize(devices_.size());
 }
 
 int Localizer::cameraIndex(const std::string& id) const {
@@ -253,9 +267,13 @@ void Localizer::measureTracks() {
       DeviceEstimate e;
       const Eigen::Vector3d prior = t.axis;
       if (estimator_.estimate(obs_.data(), static_cast<int>(obs_.size()), model, &prior, e) &&
-          e.rms_px <= settings_.max_reprojection_px && tracker_.accepts(t, e)) {
-        tracker_.update(t, e);
-        continue;
+          e.rms_px <= settings_.max_reprojection_px) {
+        if (!settings_.gates.inWorkspace(e.position)) {
+          ++counters_.rejected_workspace;  // no device can be there: a false match, not a measurement
+        } else if (tracker_.accepts(t, e)) {
+          tracker_.update(t, e);
+          continue;
+        }
       }
     }
     // No consistent stereo measurement (the device is merged with another one, or occluded, in some view):
@@ -335,13 +353,18 @@ void Localizer::pairFreeBlobs() {
     if (obs_.size() > 2) estimator_.estimate(obs_.data(), static_cast<int>(obs_.size()), model, nullptr, e);
     blob_used_[ca][i] = 1;
     blob_used_[cb][j] = 1;
+    if (!settings_.gates.inWorkspace(e.position)) {
+      ++counters_.rejected_workspace;  // starts no track
+      continue;
+    }
     detections_.push_back(e);
   }
   tracker_.associateAndBirth(detections_);
 }
 
 void Localizer::writePoses(int64_t stamp_ns) {
-  for (const auto& t : tracker_.tracks()) {
+  const PoseGateSettings& gates = settings_.gates;
+  for (auto& t : tracker_.tracks()) {
     if (!t.confirmed) continue;
     const bool measured = t.updated;
     if (!measured && t.partial_view) {
@@ -363,8 +386,25 @@ void Localizer::writePoses(int64_t stamp_ns) {
       p.position = t.position();
       p.covariance = t.positionCovariance();
       p.confidence = (t.partially_updated ? 0.6 : 0.4) * std::pow(0.9, t.misses);
-      ++counters_.coasted;
     }
+    // Gates: a pose no device can have is not published.
+    if (!gates.inWorkspace(p.position)) {
+      ++counters_.rejected_workspace;
+      continue;
+    }
+    // The reference is the device's last published pose (whichever track it came from), else the track's.
+    PublishedPose& last = t.device >= 0 && t.device < static_cast<int>(device_published_.size())
+                              ? device_published_[t.device]
+                              : t.published;
+    if (gates.max_speed > 0 && last.valid) {
+      const double dt = std::max(0.0, (stamp_ns - last.stamp_ns) * 1e-9);
+      if ((p.position - last.position).norm() > gates.max_speed * dt + gates.jump_margin) {
+        ++counters_.rejected_jump;
+        continue;
+      }
+    }
+    last = {true, stamp_ns, p.position};
+    if (!measured) ++counters_.coasted;
     p.axis_valid = t.axis_valid;
     if (t.axis_valid) {
       p.axis = t.axis;

@@ -26,6 +26,21 @@
 
 namespace rotamag::vision {
 
+// Poses no device can have are never published: outside the workspace box (the vial), or further from the
+// track's last published pose than max_speed * elapsed time + jump_margin (a jump between frames).
+struct PoseGateSettings {
+  bool workspace_enabled = true;
+  Eigen::Vector3d workspace_min{-12.5e-3, -12.5e-3, -25e-3};  // [m] O_h bounds (default: the 25 x 25 x 50 mm vial)
+  Eigen::Vector3d workspace_max{12.5e-3, 12.5e-3, 25e-3};
+  double max_speed = 5e-3;      // [m/s] fastest plausible device motion; <= 0 disables the jump gate
+  double jump_margin = 0.3e-3;  // [m] allowance for the measurement noise of two poses
+
+  bool inWorkspace(const Eigen::Vector3d& p) const {
+    return !workspace_enabled || ((p.array() >= workspace_min.array()).all() && (p.array() <= workspace_max.array()).all());
+  }
+  void validate() const;        // throws ConfigError
+};
+
 struct LocalizerSettings {
   SegmentationSettings segmentation;
   EstimatorSettings estimator;
@@ -35,6 +50,7 @@ struct LocalizerSettings {
   double roi_margin_px = 30.0;        // added around a track's predicted silhouette
   int full_frame_interval = 15;       // frames between full-frame searches for new devices while tracking
   bool publish_coasting = true;       // report predicted poses of confirmed tracks missing a measurement
+  PoseGateSettings gates;
 };
 
 struct DeviceConfig {
@@ -69,6 +85,8 @@ struct LocalizerCounters {
   uint64_t border_blobs = 0;           // track/camera pairs skipped because the blob touched the image border
   uint64_t partial_views = 0;          // poses not published: too few whole views (device partly out of view)
   uint64_t coasted = 0;
+  uint64_t rejected_workspace = 0;     // estimates outside the workspace box: neither used nor published
+  uint64_t rejected_jump = 0;          // poses not published: a jump no device can make since the last pose
   uint64_t full_frame_searches = 0;
 };
 
@@ -127,6 +145,7 @@ class Localizer {
   std::vector<DeviceEstimate> detections_;
   std::vector<PoseEstimate> poses_;
   std::vector<std::string> issues_;
+  std::vector<PublishedPose> device_published_;      // [device] last published pose (jump gate reference)
 };
 
 }  // namespace rotamag::vision

@@ -30,6 +30,13 @@ struct DeviceSlot {
   std::optional<Eigen::Vector3d> initial_position;  // nearest confirmed track gets this ID first
 };
 
+// The last pose published for a track or a device: the reference of the jump gate.
+struct PublishedPose {
+  bool valid = false;
+  int64_t stamp_ns = 0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+};
+
 struct Track {
   uint32_t id = 0;
   bool confirmed = false;
@@ -44,6 +51,7 @@ struct Track {
   bool partially_updated = false;        // only a single-camera update in the current frame
   bool partial_view = false;             // a camera saw it cut by (or beyond) its image border this frame
   DeviceEstimate last;                   // the measurement of the current frame when updated
+  PublishedPose published;               // this track's last published pose (jump gate, while it has no device)
   cv::KalmanFilter kf;
 
   Eigen::Vector3d position() const;      // filter state (after predict: the prediction)

@@ -1,0 +1,200 @@
+#include "rotamag/planner/field_planner.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "rotamag/config/coil_config.h"
+
+namespace rotamag {
+
+FieldPlanner::Device::Device(const DeviceCalibration& cal, const PlannerConfig& config)
+    : planner(cal, config.limits), follower(config.closed_loop) {}
+
+FieldPlanner::FieldPlanner(const PlannerConfig& config, int64_t now_ns) : config_(config) {
+  if (!(config_.rate_hz > 0)) throw ConfigError("planner: rate_hz must be > 0");
+  if (config_.devices.empty()) throw ConfigError("planner: no devices");
+  for (const auto& cal : config_.devices) {
+    auto [it, inserted] = devices_.try_emplace(cal.device_id, cal, config_);
+    if (!inserted) throw ConfigError("planner: device '" + cal.device_id + "' listed twice");
+    it->second.last_step_ns = now_ns;
+  }
+  if (!devices_.count(config_.active_device))
+    throw ConfigError("planner: active_device '" + config_.active_device + "' has no calibration");
+  period_ns_ = static_cast<int64_t>(1e9 / config_.rate_hz);
+  next_tick_ns_ = now_ns + period_ns_;
+}
+
+const PlannerOutput& FieldPlanner::output(const std::string& device_id) const {
+  return devices_.at(device_id).planner.output();
+}
+
+bool FieldPlanner::positionMode(const std::string& device_id) const {
+  return devices_.at(device_id).position_mode;
+}
+
+void FieldPlanner::stopDevice(Device& d) {
+  d.position_mode = false;
+  d.follower.clear();
+  d.planner.stop();
+  send_disable_ = true;
+}
+
+bool FieldPlanner::velocityCommand(const std::string& device_id, const Vec3& velocity, PlannerSink& sink) {
+  auto it = devices_.find(device_id);
+  if (it == devices_.end()) {
+    sink.count("rejected_commands");
+    sink.error("velocity command for unknown device '" + device_id + "'");
+    return false;
+  }
+  try {
+    it->second.planner.setRequestedVelocity(velocity);
+  } catch (const std::exception& e) {
+    sink.count("rejected_commands");
+    sink.error(std::string("velocity command rejected: ") + e.what());
+    return false;
+  }
+  it->second.position_mode = false;  // an operator velocity overrides a path
+  it->second.follower.clear();
+  sink.count("velocity_commands");
+  return true;
+}
+
+bool FieldPlanner::pose(const std::string& device_id, const Vec3& position, int64_t frame_stamp_ns, int64_t now_ns,
+                        PlannerSink& sink) {
+  auto it = devices_.find(device_id);
+  if (it == devices_.end()) return false;  // poses of devices the planner does not steer are not its business
+  if (!position.allFinite()) {
+    sink.count("rejected_poses");
+    return false;
+  }
+  Device& d = it->second;
+  d.has_pose = true;
+  d.position = position;
+  d.pose_time_ns = now_ns;
+  d.frame_stamp_ns = frame_stamp_ns;
+  sink.count("poses");
+  return config_.step_on_pose && d.position_mode && device_id == config_.active_device;
+}
+
+bool FieldPlanner::goal(const std::string& device_id, const std::vector<GoalWaypoint>& waypoints, double tolerance,
+                        bool hold_last, int64_t now_ns, PlannerSink& sink) {
+  auto it = devices_.find(device_id);
+  if (it == devices_.end()) {
+    sink.count("rejected_commands");
+    sink.error("position goal for unknown device '" + device_id + "'");
+    return false;
+  }
+  Device& d = it->second;
+  if (waypoints.empty()) {  // cancel: stop commanding motion
+    stopDevice(d);
+    sink.count("goals_cancelled");
+    return true;
+  }
+  const double age = (now_ns - d.pose_time_ns) * 1e-9;
+  if (!d.has_pose || age > config_.localization_timeout) {
+    sink.count("rejected_commands");
+    sink.error("position goal for '" + device_id +
+               "' rejected: no localized pose (closed loop needs rotamag/device/pose)");
+    return false;
+  }
+  std::vector<PathWaypoint> wps;
+  wps.reserve(waypoints.size());
+  for (const auto& w : waypoints) wps.push_back({w.position, w.speed});
+  try {
+    d.follower.setPath(wps, d.position, tolerance);
+  } catch (const std::exception& e) {
+    sink.count("rejected_commands");
+    sink.error(std::string("position goal rejected: ") + e.what());
+    return false;
+  }
+  d.planner.setRequestedVelocity(Vec3::Zero());
+  d.position_mode = true;
+  d.hold_last = hold_last;
+  sink.count("goals");
+  return true;
+}
+
+void FieldPlanner::stopAll(PlannerSink& sink) {
+  for (auto& [id, d] : devices_) stopDevice(d);
+  sink.count("stops");
+}
+
+void FieldPlanner::step(int64_t now_ns, PlannerSink& sink) {
+  const bool tick = now_ns >= next_tick_ns_;
+  if (tick) next_tick_ns_ = std::max(next_tick_ns_ + period_ns_, now_ns + period_ns_ / 4);
+  for (auto& [id, d] : devices_) {
+    if (!tick && id != config_.active_device) continue;  // a pose step serves the active device only
+    stepDevice(id, d, now_ns, tick, sink);
+  }
+}
+
+void FieldPlanner::stepDevice(const std::string& id, Device& d, int64_t now_ns, bool tick, PlannerSink& sink) {
+  VelocityPlanner& planner = d.planner;
+  const bool was_active = planner.output().active;
+  const double dt = std::max<int64_t>(0, now_ns - d.last_step_ns) * 1e-9;
+  d.last_step_ns = now_ns;
+  Vec3 position_error = Vec3::Zero();
+  if (d.position_mode) {
+    const double age = (now_ns - d.pose_time_ns) * 1e-9;
+    if (age > config_.localization_timeout) {
+      // Loss of localization: stop commanding motion, drive to its safe state; resume only on a new command.
+      stopDevice(d);
+      sink.count("localization_lost");
+      sink.error("localization lost for '" + id + "': no pose for " + std::to_string(age) +
+                 " s; motion stopped until a new command");
+    } else {
+      try {
+        const PathFollowerOutput& f = d.follower.step(d.position, dt);
+        position_error = f.error;
+        if (f.arrived && !d.hold_last) {
+          // Goal reached and not to be held: stop commanding motion (the drive goes to zero).
+          stopDevice(d);
+          sink.count("goals_reached");
+          sink.info("'" + id + "' reached its goal; not holding (hold_last = false)");
+        } else {
+          planner.setRequestedVelocity(f.velocity);
+        }
+      } catch (const std::exception& e) {
+        sink.error(std::string("closed loop: ") + e.what());
+        stopDevice(d);
+      }
+    }
+  }
+  const PlannerOutput* out = nullptr;
+  try {
+    out = &planner.step(dt);
+  } catch (const std::exception& e) {
+    sink.error(std::string("planner step failed: ") + e.what());
+    stopDevice(d);
+    out = &planner.output();
+  }
+  // Status at the planner rate while active, and at once when activity changes (a pose step may stop).
+  if ((tick && (was_active || out->active)) || was_active != out->active) {
+    PlannerStatusReport st;
+    st.device_id = &id;
+    st.mode = out->active ? (d.position_mode ? PlannerMode::kPosition : PlannerMode::kVelocity) : PlannerMode::kStopped;
+    st.position_error = position_error;
+    st.output = out;
+    sink.status(st);
+  }
+  if (id != config_.active_device) return;
+  if (out->active) {
+    PlannerSetpoint sp;
+    sp.device_id = &id;
+    sp.axis = out->axis;
+    sp.omega = out->omega;
+    sp.magnitude = planner.calibration().field_magnitude;
+    sp.enable = true;
+    sp.source_frame_stamp_ns = d.position_mode ? d.frame_stamp_ns : 0;
+    sink.setpoint(sp);
+    if (out->step_out_limited) sink.count("step_out_limited_ticks");
+  } else if (send_disable_) {
+    PlannerSetpoint sp;
+    sp.device_id = &id;
+    sp.enable = false;
+    sink.setpoint(sp);
+    send_disable_ = false;
+  }
+}
+
+}  // namespace rotamag
