@@ -36,7 +36,7 @@ if(TARGET rotamag-localization)
   target_link_libraries(integration_closed_loop PRIVATE rotamag_test_support GTest::gtest_main)
   add_dependencies(integration_closed_loop rotamag-plant-sim rotamag-coil-drive rotamag-field-planner rotamag-localization)
   foreach(t ClosedLoop.LocalizationMatchesGroundTruth ClosedLoop.ViscosityFifteenPercentHigh ClosedLoop.ViscosityFifteenPercentLow ClosedLoop.LocalizationLostStopsMotion
-            ClosedLoop.GoalWithoutHoldStopsOnArrival)
+            ClosedLoop.GoalWithoutHoldStopsOnArrival ClosedLoop.HalfSizeSwimmerViscosityLow)
     rotamag_integration_test(integration_closed_loop ${t})
   endforeach()
 endif()
@@ -75,6 +75,7 @@ if(TARGET rotamag-localization)
   list(APPEND ROTAMAG_STACK_TESTS integration_closed_loop.ClosedLoop.LocalizationMatchesGroundTruth
        integration_closed_loop.ClosedLoop.ViscosityFifteenPercentHigh integration_closed_loop.ClosedLoop.ViscosityFifteenPercentLow
        integration_closed_loop.ClosedLoop.GoalWithoutHoldStopsOnArrival integration_closed_loop.ClosedLoop.LocalizationLostStopsMotion
+       integration_closed_loop.ClosedLoop.HalfSizeSwimmerViscosityLow
        integration_sim_clock.SimulatedClock.RepeatedRunsAreIdentical integration_sim_clock.SimulatedClock.StalledDriveStallsTheClock
        integration_sim_clock.SimulatedClock.PacedAndSimulatedGiveTheSamePhysics)
   # Its paced half must not share the two cores with anything (RUN_SERIAL): a starved paced loop is the machine's

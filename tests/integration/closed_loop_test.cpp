@@ -53,9 +53,10 @@ bool waitCoilsAtZero(BenchStack& s, double timeout) {
   return false;
 }
 
-void runClosedLoop(double viscosity_scale, const std::string& name) {
+void runClosedLoop(double viscosity_scale, const std::string& name, const std::string& device_file = "") {
   StackOptions o{name};
   o.plant_viscosity_scale = viscosity_scale;
+  o.device_file = device_file;
   o.start_localization = true;
   BenchStack s(o);
   s.waitReady(30.0);
@@ -158,6 +159,14 @@ TEST(ClosedLoop, LocalizationMatchesGroundTruth) {
 
 TEST(ClosedLoop, ViscosityFifteenPercentHigh) { runClosedLoop(1.15, "closed_loop_high"); }
 TEST(ClosedLoop, ViscosityFifteenPercentLow) { runClosedLoop(0.85, "closed_loop_low"); }
+// Issue 8: the swimmer family, each calibrated against the plant (calibrate model) with the same gains.
+// The measured swimmer does NOT meet the bounds yet (hold 80 um, square cross-track up to 0.5 mm at x1.15;
+// docs/decisions.md, "Field through zero rotation"): disabled until the gains come from the device's measured
+// axis response. Run it with --gtest_also_run_disabled_tests --gtest_filter='*MeasuredSwimmer*'.
+TEST(ClosedLoop, DISABLED_MeasuredSwimmerViscosityHigh) {
+  runClosedLoop(1.15, "closed_loop_measured_high", "devices/swimmer_measured.yaml");
+}
+TEST(ClosedLoop, HalfSizeSwimmerViscosityLow) { runClosedLoop(0.85, "closed_loop_half_low", "devices/swimmer_half.yaml"); }
 
 // Loss of localization: the planner stops commanding motion and the drive goes to its safe state (zero
 // currents); motion resumes only on a new command.

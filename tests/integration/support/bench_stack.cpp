@@ -49,6 +49,14 @@ BenchStack::BenchStack(StackOptions options) : opt_(std::move(options)) {
   YAML::Node plant = YAML::LoadFile((config_dir / "plant.yaml").string());
   if (plant["coils"]) plant["coils"] = absoluteFrom(config_dir, plant["coils"].as<std::string>());
   for (auto d : plant["devices"]) d["file"] = absoluteFrom(config_dir, d["file"].as<std::string>());
+  std::string device_yaml = plant["devices"][0]["file"].as<std::string>();
+  if (!opt_.device_file.empty()) {
+    YAML::Node dev = YAML::LoadFile((config_dir / opt_.device_file).string());
+    dev["device_id"] = "swimmer1";
+    device_yaml = scratch_ + "/device.yaml";
+    writeYaml(dev, device_yaml);
+    plant["devices"][0]["file"] = device_yaml;
+  }
   if (opt_.start_localization && plant["cameras"]) {
     plant["cameras"] = absoluteFrom(config_dir, plant["cameras"].as<std::string>());
     if (opt_.camera_frame_rate > 0) {  // a copy of the rig at another frame rate (exposures kept)
@@ -63,13 +71,16 @@ BenchStack::BenchStack(StackOptions options) : opt_(std::move(options)) {
   } else {
     plant.remove("cameras");  // no rendering when nothing looks
   }
+  // The planner is calibrated on this plant at its nominal viscosity.
+  const std::string nominal_plant_yaml = scratch_ + "/plant_nominal.yaml";
+  writeYaml(plant, nominal_plant_yaml);
   const double eta = plant["fluid"] && plant["fluid"]["viscosity"] ? plant["fluid"]["viscosity"].as<double>() : 2.5;
   plant["fluid"]["viscosity"] = eta * opt_.plant_viscosity_scale;
   const std::string plant_yaml = scratch_ + "/plant.yaml";
   writeYaml(plant, plant_yaml);
 
   // Planner: calibrated on the shipped (unscaled) model.
-  const DeviceCalibration cal = calibrationFromPlantModel((config_dir / "plant.yaml").string(), "", opt_.field_magnitude);
+  const DeviceCalibration cal = calibrationFromPlantModel(nominal_plant_yaml, "", opt_.field_magnitude);
   weight_ = cal.weight;
   free_sinking_ = cal.mobility.d11 * cal.weight;
   const std::string cal_yaml = scratch_ + "/swimmer1.yaml";
@@ -93,7 +104,8 @@ BenchStack::BenchStack(StackOptions options) : opt_(std::move(options)) {
     YAML::Node loc = YAML::LoadFile((config_dir / "localization.yaml").string());
     if (loc["cameras_file"]) loc["cameras_file"] = absoluteFrom(config_dir, loc["cameras_file"].as<std::string>());
     for (auto d : loc["devices"])
-      if (d["geometry"]) d["geometry"] = absoluteFrom(config_dir, d["geometry"].as<std::string>());
+      if (d["geometry"])
+        d["geometry"] = opt_.device_file.empty() ? absoluteFrom(config_dir, d["geometry"].as<std::string>()) : device_yaml;
     loc["source"] = "dds";
     localization_yaml = scratch_ + "/localization.yaml";
     writeYaml(loc, localization_yaml);

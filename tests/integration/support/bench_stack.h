@@ -26,6 +26,10 @@ struct StackOptions {
   double field_magnitude = 0.008;        // [T] the planner's rotating-field magnitude
   bool start_localization = false;       // plant cameras + rotamag-localization (closed loop)
   double camera_frame_rate = 0;          // [frames/s]; 0 = the shipped rig's (deploy/config/cameras.yaml)
+  // The swimmer flown (a device file under deploy/config, e.g. "devices/swimmer_measured.yaml"); empty = the
+  // shipped plant's. Plant, planner calibration (calibrate model) and localization geometry all use it, under
+  // the ID swimmer1.
+  std::string device_file;
   // Simulated clock (lock-step on the plant's model time; docs/decisions.md): the physics does not depend on how
   // busy the machine is. ROTAMAG_TEST_CLOCK=wall runs every stack paced instead.
   bool sim_clock = defaultSimClock();
