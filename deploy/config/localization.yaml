@@ -7,7 +7,9 @@ use_calibration_topic: true # calibrations published on rotamag/camera/calibrati
 
 devices:
   - device_id: swimmer1
-    geometry: devices/swimmer.yaml   # helix turns/radius/pitch/filament and head radius/offset (seed sec.4.2)
+    # The device file, read (every key validated) by the reader the plant uses too, rotamag::loadDeviceFile
+    # (common/config); the localization takes its helix turns/radius/pitch/filament and head radius/offset.
+    geometry: devices/swimmer.yaml
     # initial_position: [0, 0, 0]    # with several devices: the confirmed track nearest this gets the ID
 
 segmentation:

@@ -15,4 +15,5 @@ closed_loop:                # position goals and paths on localized poses (rotam
   default_speed: 2.0e-4     # m/s  along a path when a waypoint gives none
   tolerance: 3.0e-5         # m    a waypoint counts as reached within this distance
   localization_timeout: 0.5 # s    no pose for this long -> stop commanding motion (drive to safe state)
+  omega_about_localized_axis: false # true: Omega least-squares about the localized x_h (tried; docs/decisions.md)
   step_on_pose: true        # a new pose triggers a control step at once (else only every 1/rate_hz)

@@ -1,6 +1,7 @@
 // rotamag-bench: starts a whole topology from a compose-style file (deploy/bench.compose.yaml) on a fresh DDS
 // domain, each service its own process with prefixed output, runs the job to its end, stops everything in
 // reverse order by PID and cleans the shared memory left behind. Exit code = the job's exit code.
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -15,7 +16,9 @@
 #include <CLI/CLI.hpp>
 
 #include "health_probe.h"
+#include "rotamag/bench/child_process.h"
 #include "rotamag/bench/compose.h"
+#include "rotamag/bench/device_override.h"
 #include "rotamag/bench/domain.h"
 #include "rotamag/bench/log_output.h"
 #include "rotamag/bench/plant_override.h"
@@ -49,6 +52,7 @@ int main(int argc, char** argv) {
   double scale = 1.0;
   double viscosity_scale = 1.0;
   bool check_only = false, no_colour = false, sim_clock = false;
+  std::string device_file;
   app.add_option("--compose", compose_path, "compose file")->capture_default_str();
   app.add_option("--out", out_dir, "output folder (ROTAMAG_OUT)")->capture_default_str();
   app.add_option("--domain", domain, "DDS domain id (default: a free-looking one in 100..199 from the PID)")->check(CLI::Range(0, 232));
@@ -58,6 +62,10 @@ int main(int argc, char** argv) {
                  "plant fluid viscosity x this, unknown to the planner: a copy of plant.yaml in --out (ROTAMAG_PLANT_CONFIG)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--device", device_file,
+                 "fly this device file (e.g. deploy/config/devices/swimmer_measured.yaml) instead of plant.yaml's: a "
+                 "copy of the configuration in --out/config, the planner calibrated on it by `rotamag calibrate model`")
+      ->check(CLI::ExistingFile);
   app.add_flag("--sim-clock", sim_clock,
                "simulated clock: every service follows the plant's model time in lock-step, as fast as the machine "
                "allows, with the same physics as paced (ROTAMAG_CLOCK=sim; docs/decisions.md)");
@@ -79,6 +87,30 @@ int main(int argc, char** argv) {
       {"ROTAMAG_OUT", out_abs},
       {"ROTAMAG_DOMAIN_ID", std::to_string(domain)},
   };
+  // --device: the configuration becomes a copy in which the plant flies that device, and the planner's
+  // calibration is recomputed from it (calibrate model, as a lab would for a new device).
+  if (!device_file.empty() && !check_only) {
+    try {
+      fs::create_directories(out_abs);
+      const DeviceOverride d = writeDeviceOverride(vars["ROTAMAG_CONFIG"], device_file, out_abs + "/config");
+      std::ostringstream field;
+      field << d.field_magnitude;
+      ChildProcess cal({"calibrate", {vars["ROTAMAG_BIN"] + "/rotamag", "calibrate", "model", "--plant", d.plant_config,
+                                      "--field", field.str(), "--out", d.calibration}, {}},
+                       output);
+      const std::optional<int> st = cal.wait(std::chrono::milliseconds(60000));
+      if (!st || !WIFEXITED(*st) || WEXITSTATUS(*st) != 0) {
+        std::fprintf(stderr, "rotamag-bench: --device: `rotamag calibrate model` failed\n");
+        return 2;
+      }
+      vars["ROTAMAG_CONFIG"] = d.config_dir;
+      note("device " + device_file + " flown as '" + d.device_id + "'; configuration copy " + d.config_dir +
+           ", planner calibrated on it: " + d.calibration);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "rotamag-bench: --device: %s\n", e.what());
+      return 2;
+    }
+  }
   // The plant's configuration: plant.yaml, or with --viscosity-scale a modified copy in the output folder.
   const std::string plant_source = envOr("ROTAMAG_PLANT_CONFIG", vars["ROTAMAG_CONFIG"] + "/plant.yaml");
   vars["ROTAMAG_PLANT_CONFIG"] = viscosity_scale == 1.0 ? plant_source : out_abs + "/plant.yaml";

@@ -109,7 +109,9 @@ int run(int argc, char** argv) {
     auto pose_reader = node.makeReader<msg::DevicePosePubSubType>(
         dds::topic::kDevicePose, "stream", [&](const msg::DevicePose& p, const auto&) {
           std::lock_guard<std::mutex> lock(mutex);
-          if (planner.pose(p.device_id().to_string(), fromMsg(p.position()), p.frame_stamp_ns(), clk.nowNs(), sink)) {
+          const Vec3 axis = fromMsg(p.axis());
+          if (planner.pose(p.device_id().to_string(), fromMsg(p.position()), p.frame_stamp_ns(), clk.nowNs(), sink,
+                           p.axis_valid() ? &axis : nullptr)) {
             pose_pending = true;
             clk.wake();
           }

@@ -3,6 +3,9 @@
 file(GLOB_RECURSE ROTAMAG_VISION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/rotamag/*.cpp)
 add_library(rotamag_vision STATIC ${ROTAMAG_VISION_SOURCES})
 target_include_directories(rotamag_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
+# rotamag_config (common/config): the validating YAML reader and the one device-file reader (rotamag::loadDeviceFile,
+# shared with the plant; loadDeviceGeometry takes the helix and head from it). yaml-cpp stays for the files only the
+# localization reads (localization.yaml, cameras.yaml, calibrations), which go through the same YamlReader.
 target_link_libraries(rotamag_vision PUBLIC rotamag_config Eigen3::Eigen yaml-cpp
   opencv_core opencv_imgproc opencv_calib3d opencv_videoio opencv_imgcodecs opencv_video)  # video: cv::KalmanFilter
 target_include_directories(rotamag_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

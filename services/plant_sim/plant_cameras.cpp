@@ -4,16 +4,8 @@
 
 namespace rotamag::plant {
 
-vision::DeviceGeometry renderGeometry(const DeviceSpec& spec) {
-  vision::DeviceGeometry g;
-  g.turns = spec.turns;
-  g.helix_radius = spec.helix_radius;
-  g.pitch = spec.pitch;
-  g.filament_radius = spec.filament_radius;
-  g.head_radius = spec.head_radius;
-  g.head_offset = spec.head_offset;
-  return g;
-}
+// The camera-side model of the one device description (common/config device_file.h).
+vision::DeviceGeometry renderGeometry(const DeviceSpec& spec) { return vision::deviceGeometry(spec); }
 
 void validate(const PlantCameras& cams, const PlantConfig& config) {
   const std::string where = (config.source_file.empty() ? std::string("plant config") : config.source_file) +

@@ -168,6 +168,25 @@ TEST(ClosedLoop, DISABLED_MeasuredSwimmerViscosityHigh) {
 }
 TEST(ClosedLoop, HalfSizeSwimmerViscosityLow) { runClosedLoop(0.85, "closed_loop_half_low", "devices/swimmer_half.yaml"); }
 
+// The full matrix of issue 8, a bench rather than a suite test (~20 min): every swimmer of the family at plant
+// viscosity x0.85, x1.0 and x1.15, hover, the 3 mm square and the fig.8 U-turn, the same planner gains.
+//   build/tests/integration/integration_closed_loop --gtest_also_run_disabled_tests \
+//       --gtest_filter='ClosedLoop.DISABLED_FamilyMatrix' | grep '^\[family'
+// Results: docs/decisions.md, "Field through zero rotation".
+TEST(ClosedLoop, DISABLED_FamilyMatrix) {
+  const std::pair<const char*, const char*> family[] = {{"rft", "devices/swimmer.yaml"},
+                                                        {"half", "devices/swimmer_half.yaml"},
+                                                        {"measured", "devices/swimmer_measured.yaml"},
+                                                        {"measured_hz", "devices/swimmer_measured_hz.yaml"}};
+  for (const auto& [name, file] : family) {
+    for (const double scale : {0.85, 1.0, 1.15}) {
+      char label[64];
+      std::snprintf(label, sizeof label, "family %s x%.2f", name, scale);
+      runClosedLoop(scale, label, file);
+    }
+  }
+}
+
 // Loss of localization: the planner stops commanding motion and the drive goes to its safe state (zero
 // currents); motion resumes only on a new command.
 TEST(ClosedLoop, LocalizationLostStopsMotion) {
@@ -240,4 +259,52 @@ TEST(ClosedLoop, GoalWithoutHoldStopsOnArrival) {
   // Judged on ground truth: localization error (RMS ~30 um) adds to the tolerance.
   EXPECT_LT(distance_at_stop, tolerance + 60e-6);
   EXPECT_TRUE(waitCoilsAtZero(s, 8.0)) << "coils not at zero after the goal was reached without hold\n" << s.logs();
+}
+
+// A trace of a closed-loop hold, every 0.5 s: position error, commanded velocity, commanded axis x~ and the
+// swimmer's x_h (ground truth), their angle, the localized axis' error, Omega; then the worst hold error and
+// mean axis angle over the last 15 s. A diagnostic for a device file (DIAG_DEVICE, default the measured
+// swimmer) at a plant viscosity scale (DIAG_SCALE, default 1.15); DIAG_QUIET=1 prints the summary only.
+TEST(ClosedLoop, DISABLED_HoldTrace) {
+  StackOptions o{std::string("hold_trace_") + (std::getenv("ROTAMAG_DOMAIN_ID") ? std::getenv("ROTAMAG_DOMAIN_ID") : "0")};
+  o.plant_viscosity_scale = std::getenv("DIAG_SCALE") ? std::atof(std::getenv("DIAG_SCALE")) : 1.15;
+  o.device_file = std::getenv("DIAG_DEVICE") ? std::getenv("DIAG_DEVICE") : "devices/swimmer_measured.yaml";
+  if (const char* v = std::getenv("DIAG_KP")) o.planner_kp = std::atof(v);
+  if (const char* v = std::getenv("DIAG_KI")) o.planner_ki = std::atof(v);
+  if (const char* v = std::getenv("DIAG_AXIS_RATE")) o.planner_max_axis_rate = std::atof(v);
+  o.start_localization = true;
+  BenchStack s(o);
+  s.waitReady(30.0);
+  s.sendVelocity(Vec3::Zero());
+  s.advance(3);
+  const Vec3 p0 = positionNow(s);
+  sendPathAccepted(s, {{p0, 0.0}});
+  double worst = 0, ang_sum = 0;
+  int n = 0;
+  const bool quiet = std::getenv("DIAG_QUIET") != nullptr;
+  for (int k = 0; k < 60; ++k) {
+    s.advance(0.5);
+    const auto t = s.latestTruth();
+    const auto st = s.latestPlanner();
+    const auto pose = s.latestPose();
+    if (!t || !st || !pose) continue;
+    const auto& q = t->orientation();
+    const Vec3 xh = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()) * Vec3::UnitX();
+    const Vec3 ax(st->axis().x(), st->axis().y(), st->axis().z());
+    const Vec3 p(t->position().x(), t->position().y(), t->position().z());
+    const Vec3 lp(pose->position().x(), pose->position().y(), pose->position().z());
+    const Vec3 la(pose->axis().x(), pose->axis().y(), pose->axis().z());
+    if (k >= 30) {
+      worst = std::max(worst, (p - p0).norm());
+      ang_sum += std::min(angleBetweenDeg(xh, ax), 180 - angleBetweenDeg(xh, ax));
+      ++n;
+    }
+    if (!quiet) std::printf("t %5.1f err [%6.1f %6.1f %6.1f] um loc-err %5.1f um vcmd [%6.1f %6.1f %6.1f] um/s axis [%5.2f %5.2f %5.2f] "
+                "xh [%5.2f %5.2f %5.2f] ang %5.1f locax-ang %5.1f W %6.3f\n",
+                k * 0.5, (p - p0).x() * 1e6, (p - p0).y() * 1e6, (p - p0).z() * 1e6, (lp - p).norm() * 1e6,
+                st->commanded_velocity().x() * 1e6, st->commanded_velocity().y() * 1e6,
+                st->commanded_velocity().z() * 1e6, ax.x(), ax.y(), ax.z(), xh.x(), xh.y(), xh.z(),
+                angleBetweenDeg(xh, ax), pose->axis_valid() ? angleBetweenDeg(xh, la) : -1.0, st->omega());
+  }
+  std::printf("DIAG hold worst %.1f um (15-30 s), mean |x_h, x~| %.1f deg\n", worst * 1e6, ang_sum / std::max(n, 1));
 }

@@ -1,7 +1,9 @@
 # swimmer.yaml — the seed's scaled magnetic helical swimmer (seed ch.2 sec.4.2-4.3, fig.5).
-# Loaded by rotamag::plant::loadDeviceSpec (services/plant_sim/lib/rotamag/plant/plant_config.h); unknown keys
-# are rejected. Fluid-independent: viscosity and density come from plant.yaml. Field magnitude and step-out
-# limits are the planner's (planner.yaml), not the device's.
+# Read by the one device-file reader, rotamag::loadDeviceFile (common/config/rotamag/config/device_file.h), for
+# both the plant (loadDeviceSpec) and the localization (loadDeviceGeometry: helix and head); unknown keys are
+# rejected by both with the same "file:line: key" error. `type:` is optional (helical_swimmer, the only type so
+# far). Fluid-independent: viscosity and density come from plant.yaml. Field magnitude and step-out limits are
+# the planner's (planner.yaml), not the device's.
 #
 # Frame: the helix frame h of seed ch.2 fig.2 — x_h along the helix axis, origin O_h at the helix centre,
 # right-handed helix. With a positive rotation about x_h (Omega > 0) the swimmer moves along +x_h.

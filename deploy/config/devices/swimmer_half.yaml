@@ -2,8 +2,8 @@
 # filament radius, head radius, head offset, magnet radius and length. Same number of turns (3.5) and pitch angle
 # (tan(theta) = 2 pi r_h / pitch = 2.64, theta = 69.2 deg), same materials: mass and volume scale by 1/8, and so do
 # the magnet's moment (Br V / mu0) and the weight. A member of the swimmer family (docs/physics.md).
-# Loaded by rotamag::plant::loadDeviceSpec (services/plant_sim/lib/rotamag/plant/plant_config.h); unknown keys are
-# rejected. Fluid-independent: viscosity and density come from plant.yaml.
+# Read by rotamag::loadDeviceFile (common/config/rotamag/config/device_file.h) for the plant and the localization;
+# unknown keys are rejected. Fluid-independent: viscosity and density come from plant.yaml.
 #
 # Scaling at fixed fluid (RFT, every length x 1/2; ln(0.18 Lambda / a) is scale-free): A ~ L -> 1/2,
 # B ~ L^2 -> 1/4, C ~ L^3 -> 1/8; d11, d22 x 2; e11 x 1/2; W x 1/8; free-sinking speeds d W x 1/4; hover

@@ -1,6 +1,7 @@
 # swimmer_measured.yaml — the seed swimmer (geometry, magnet, mass, volume exactly as devices/swimmer.yaml) with the
 # seed's MEASURED resistance (ch.2 sec.4.3) instead of RFT: the default reading of the seed's hover, 2.23 rad/s.
-# Loaded by rotamag::plant::loadDeviceSpec; unknown keys are rejected. The other reading: swimmer_measured_hz.yaml.
+# Read by rotamag::loadDeviceFile (common/config) for the plant and the localization; unknown keys are rejected.
+# The other reading: swimmer_measured_hz.yaml.
 #
 # The seed's hover: "the rotational speed necessary to balance the gravitational force was found to be 2.23 Hz
 # making b11 = -3.9e-5 N s" (ch.2 sec.4.3). With eq 35 at v = 0 the hover speed is Omega = |f|/|b11| (the

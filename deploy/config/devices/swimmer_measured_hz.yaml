@@ -1,6 +1,7 @@
 # swimmer_measured_hz.yaml — the seed swimmer (geometry, magnet, mass, volume exactly as devices/swimmer.yaml) with
 # the seed's MEASURED a11, a22 (ch.2 sec.4.3) and b11 from the LITERAL reading of its hover, 2.23 Hz.
-# Loaded by rotamag::plant::loadDeviceSpec; unknown keys are rejected. The default reading: swimmer_measured.yaml.
+# Read by rotamag::loadDeviceFile (common/config) for the plant and the localization; unknown keys are rejected.
+# The default reading: swimmer_measured.yaml.
 #
 # The seed's hover: "the rotational speed necessary to balance the gravitational force was found to be 2.23 Hz
 # making b11 = -3.9e-5 N s" (ch.2 sec.4.3). With eq 35 at v = 0 the hover speed is Omega = |f|/|b11| (the

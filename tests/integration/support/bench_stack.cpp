@@ -90,6 +90,9 @@ BenchStack::BenchStack(StackOptions options) : opt_(std::move(options)) {
   YAML::Node dev;
   dev["calibration"] = cal_yaml;
   planner["devices"].push_back(dev);
+  if (opt_.planner_kp > 0) planner["closed_loop"]["kp"] = opt_.planner_kp;
+  if (opt_.planner_ki > 0) planner["closed_loop"]["ki"] = opt_.planner_ki;
+  if (opt_.planner_max_axis_rate > 0) planner["limits"]["max_axis_rate"] = opt_.planner_max_axis_rate;
   const std::string planner_yaml = scratch_ + "/planner.yaml";
   writeYaml(planner, planner_yaml);
 

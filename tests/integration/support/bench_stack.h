@@ -30,6 +30,8 @@ struct StackOptions {
   // shipped plant's. Plant, planner calibration (calibrate model) and localization geometry all use it, under
   // the ID swimmer1.
   std::string device_file;
+  // Planner closed-loop gains and axis rate for this stack; 0 = planner.yaml's.
+  double planner_kp = 0, planner_ki = 0, planner_max_axis_rate = 0;
   // Simulated clock (lock-step on the plant's model time; docs/decisions.md): the physics does not depend on how
   // busy the machine is. ROTAMAG_TEST_CLOCK=wall runs every stack paced instead.
   bool sim_clock = defaultSimClock();

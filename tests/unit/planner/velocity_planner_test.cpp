@@ -206,6 +206,37 @@ TEST(VelocityPlanner, AxisTurnsAtBoundedRateWithBestOmega) {
   EXPECT_NEAR(p.output().omega, 0.3e-3 / c.mobility.e11, 1e-9);
 }
 
+// Closed loop (issue 8): with the device's axis localized 12 degrees off the commanded one (the swimmer still
+// following x~), Omega is the least-squares best about the axis the device has, in the commanded axis'
+// hemisphere (a localized -x_h gives the same Omega); the commanded axis itself is unchanged.
+TEST(VelocityPlanner, OmegaAboutTheLocalizedAxis) {
+  const DeviceCalibration c = seedCalibration();
+  VelocityPlanner p(c, PlannerLimits{});
+  const Vec3 v(0.05e-3, 0, 0.02e-3);
+  p.setRequestedVelocity(v);
+  for (int i = 0; i < 200; ++i) p.step(0.02);
+  const Vec3 commanded_axis = p.output().axis;
+  const Vec3 tilted = Eigen::AngleAxisd(12 * kPi / 180, commanded_axis.unitOrthogonal()) * commanded_axis;
+  for (const double sign : {1.0, -1.0}) {
+    p.setMeasuredAxis(sign * tilted);
+    const auto& out = p.step(0.02);
+    EXPECT_TRUE(out.omega_about_measured_axis);
+    EXPECT_LT((out.axis - commanded_axis).norm(), 1e-12);
+    EXPECT_NEAR(out.omega, helicalOmegaForAxis(v, tilted, c.gravity_direction, c.weight, c.mobility), 1e-12);
+    auto residual = [&](double w) {
+      return (helicalVelocity(tilted, w, c.gravity_direction, c.weight, c.mobility) - v).norm();
+    };
+    EXPECT_LE(residual(out.omega), residual(out.omega + 1e-3));
+    EXPECT_LE(residual(out.omega), residual(out.omega - 1e-3));
+    EXPECT_LT((out.model_velocity - helicalVelocity(tilted, out.omega, c.gravity_direction, c.weight, c.mobility)).norm(),
+              1e-15);
+  }
+  p.clearMeasuredAxis();
+  const auto& out = p.step(0.02);
+  EXPECT_FALSE(out.omega_about_measured_axis);
+  EXPECT_NEAR(out.omega, helicalOmegaForAxis(v, commanded_axis, c.gravity_direction, c.weight, c.mobility), 1e-12);
+}
+
 TEST(VelocityPlanner, BadRequestsAreRejectedAndChangeNothing) {
   VelocityPlanner p(seedCalibration(), PlannerLimits{});
   p.setRequestedVelocity(Vec3(0.1e-3, 0, 0));

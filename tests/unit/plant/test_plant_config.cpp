@@ -1,12 +1,20 @@
-// plant.yaml and device-file loading and validation.
+// plant.yaml and device-file loading and validation. Device files go through the one reader in common/
+// (rotamag::loadDeviceFile, issue 8), which the localization shares: the PlantDeviceFile tests check that the plant
+// and the localization read the same numbers and report the same errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "plant_test_util.h"
+#include "rotamag/config/device_file.h"
 #include "rotamag/plant/device_model.h"
+#include "rotamag/vision/device_geometry.h"
 
 namespace rotamag::plant {
 namespace {
@@ -18,6 +26,32 @@ std::string writeTemp(const std::string& name, const std::string& text) {
 }
 
 std::string deviceFile() { return configPath("devices/swimmer.yaml"); }
+
+std::string readText(const std::string& path) {
+  std::ostringstream os;
+  os << std::ifstream(path).rdbuf();
+  return os.str();
+}
+
+// Every shipped device file (deploy/config/devices/*.yaml), sorted.
+std::vector<std::string> shippedDeviceFiles() {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator(configPath("devices")))
+    if (e.path().extension() == ".yaml") out.push_back(e.path().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// The ConfigError message of f(), or "" when it does not throw.
+template <class F>
+std::string errorOf(F&& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
 
 TEST(PlantConfig, ShippedFilesLoadWithSeedValues) {
   const PlantConfig c = loadPlantConfig(configPath("plant.yaml"));
@@ -84,6 +118,78 @@ TEST(PlantConfig, DeviceFileValidation) {
   std::string no_moment = good;
   no_moment.replace(no_moment.find(", moment: 5e-4"), 14, "");
   EXPECT_THROW(loadDeviceSpec(writeTemp("d4.yaml", no_moment)), ConfigError);
+}
+
+TEST(PlantDeviceFile, EveryShippedFileLoadsForThePlantAndTheLocalizationWithTheSameNumbers) {
+  const std::vector<std::string> files = shippedDeviceFiles();
+  ASSERT_GE(files.size(), 4u);  // swimmer, swimmer_half, swimmer_measured, swimmer_measured_hz
+  for (const std::string& f : files) {
+    SCOPED_TRACE(f);
+    const DeviceSpec s = loadDeviceSpec(f);
+    const DeviceDescription d = loadDeviceFile(f);
+    EXPECT_EQ(s.type, DeviceType::kHelicalSwimmer);  // no `type:` in the shipped files: the default
+    EXPECT_EQ(s.device_id, d.device_id);
+    EXPECT_EQ(s.source_file, f);
+    EXPECT_EQ(s.moment, d.moment);
+    EXPECT_EQ(s.resistance_model, d.resistance_model);
+    // The geometry the localization gets is the plant's, number for number.
+    const vision::DeviceGeometry g = vision::loadDeviceGeometry(f);
+    EXPECT_EQ(g.turns, s.turns);
+    EXPECT_EQ(g.helix_radius, s.helix_radius);
+    EXPECT_EQ(g.pitch, s.pitch);
+    EXPECT_EQ(g.filament_radius, s.filament_radius);
+    EXPECT_EQ(g.head_radius, s.head_radius);
+    EXPECT_EQ(g.head_offset, s.head_offset);
+    EXPECT_NO_THROW(DeviceModel::make(s, FluidConfig{}, Vec3(0, 0, -kStandardGravity)));
+  }
+}
+
+TEST(PlantDeviceFile, ExplicitHelicalSwimmerTypeIsTheDefault) {
+  const std::string p = writeTemp("dev_typed.yaml", "type: helical_swimmer\n" + readText(deviceFile()));
+  const DeviceSpec typed = loadDeviceSpec(p);
+  const DeviceSpec plain = loadDeviceSpec(deviceFile());
+  EXPECT_EQ(typed.type, DeviceType::kHelicalSwimmer);
+  EXPECT_EQ(typed.device_id, plain.device_id);
+  EXPECT_EQ(typed.moment, plain.moment);
+  EXPECT_EQ(std::string(deviceTypeName(typed.type)), "helical_swimmer");
+  EXPECT_EQ(acceptedDeviceTypes(), std::vector<std::string>{"helical_swimmer"});
+}
+
+TEST(PlantDeviceFile, MisspeltKeyIsTheSameErrorForThePlantAndTheLocalization) {
+  // swimmer.yaml with helix.filament_radius misspelt, and (second file) center_of_mass_offset misspelt.
+  struct Case {
+    std::string from, to, key;
+  };
+  for (const Case& c : {Case{"  filament_radius:", "  filament_raduis:", "helix.filament_raduis"},
+                        Case{"center_of_mass_offset:", "center_of_mass_ofset:", "center_of_mass_ofset"}}) {
+    SCOPED_TRACE(c.key);
+    std::string text = readText(deviceFile());
+    const std::size_t at = text.find(c.from);
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, c.from.size(), c.to);
+    const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+    const std::string p = writeTemp("dev_misspelt.yaml", text);
+
+    const std::string plant_error = errorOf([&] { loadDeviceSpec(p); });
+    const std::string vision_error = errorOf([&] { vision::loadDeviceGeometry(p); });
+    const std::string prefix = p + ":" + std::to_string(line) + ": " + c.key + ": unknown key (allowed: ";
+    EXPECT_EQ(plant_error.rfind(prefix, 0), 0u) << plant_error << "\nexpected to start with: " << prefix;
+    EXPECT_EQ(vision_error, plant_error);
+    // Through plant.yaml too.
+    const std::string plant_yaml = writeTemp("plant_misspelt_device.yaml", "devices:\n  - file: " + p + "\n");
+    EXPECT_EQ(errorOf([&] { loadPlantConfig(plant_yaml); }), plant_error);
+  }
+}
+
+TEST(PlantDeviceFile, UnsupportedTypeIsAClearError) {
+  // rolling_sphere is issue 9: until then a file naming it is refused up front, naming the accepted types.
+  const std::string p = writeTemp("dev_sphere.yaml", "device_id: sphere1\ntype: rolling_sphere\nsphere: {radius: 1e-3}\n");
+  const std::string e = errorOf([&] { loadDeviceSpec(p); });
+  EXPECT_EQ(e, p + ":2: type: unsupported device type 'rolling_sphere' (accepted: helical_swimmer)");
+  EXPECT_EQ(errorOf([&] { vision::loadDeviceGeometry(p); }), e);
+  // Not a name at all.
+  EXPECT_NE(errorOf([&] { loadDeviceSpec(writeTemp("dev_type_list.yaml", "type: [a]\n")); }).find("type: "),
+            std::string::npos);
 }
 
 TEST(PlantConfig, MeasuredModelOverridesA11A22B11AndKeepsTheRest) {

@@ -60,7 +60,7 @@ bool FieldPlanner::velocityCommand(const std::string& device_id, const Vec3& vel
 }
 
 bool FieldPlanner::pose(const std::string& device_id, const Vec3& position, int64_t frame_stamp_ns, int64_t now_ns,
-                        PlannerSink& sink) {
+                        PlannerSink& sink, const Vec3* axis) {
   auto it = devices_.find(device_id);
   if (it == devices_.end()) return false;  // poses of devices the planner does not steer are not its business
   if (!position.allFinite()) {
@@ -72,6 +72,8 @@ bool FieldPlanner::pose(const std::string& device_id, const Vec3& position, int6
   d.position = position;
   d.pose_time_ns = now_ns;
   d.frame_stamp_ns = frame_stamp_ns;
+  d.has_axis = axis != nullptr && axis->allFinite() && std::abs(axis->norm() - 1) < 0.1;
+  if (d.has_axis) d.axis = axis->normalized();
   sink.count("poses");
   return config_.step_on_pose && d.position_mode && device_id == config_.active_device;
 }
@@ -134,6 +136,12 @@ void FieldPlanner::stepDevice(const std::string& id, Device& d, int64_t now_ns, 
   const double dt = std::max<int64_t>(0, now_ns - d.last_step_ns) * 1e-9;
   d.last_step_ns = now_ns;
   Vec3 position_error = Vec3::Zero();
+  // Closed loop: Omega about the localized axis (closed_loop.omega_about_localized_axis), while poses are fresh.
+  if (d.position_mode && d.has_axis && config_.omega_about_localized_axis) {
+    planner.setMeasuredAxis(d.axis);
+  } else {
+    planner.clearMeasuredAxis();
+  }
   if (d.position_mode) {
     const double age = (now_ns - d.pose_time_ns) * 1e-9;
     if (age > config_.localization_timeout) {

@@ -59,8 +59,9 @@ class FieldPlanner {
   bool velocityCommand(const std::string& device_id, const Vec3& velocity, PlannerSink& sink);
   // Returns true when a control step should run at once (a pose for the active device in position mode,
   // closed_loop.step_on_pose): the caller then calls step() without waiting for the next tick.
+  // `axis`: the localized x_h, or nullptr when the pose has none.
   bool pose(const std::string& device_id, const Vec3& position, int64_t frame_stamp_ns, int64_t now_ns,
-            PlannerSink& sink);
+            PlannerSink& sink, const Vec3* axis = nullptr);
   // An empty waypoint list cancels (stops commanding motion, drive to zero).
   bool goal(const std::string& device_id, const std::vector<GoalWaypoint>& waypoints, double tolerance,
             bool hold_last, int64_t now_ns, PlannerSink& sink);
@@ -87,6 +88,8 @@ class FieldPlanner {
     Vec3 position = Vec3::Zero();
     int64_t pose_time_ns = 0;     // when the latest pose arrived (caller's clock)
     int64_t frame_stamp_ns = 0;   // of the latest pose: carried into setpoints (end-to-end latency)
+    bool has_axis = false;        // the latest pose localized x_h
+    Vec3 axis = Vec3::UnitX();
     bool position_mode = false;
     bool hold_last = true;        // of the current goal: false = stop commanding motion once arrived
     int64_t last_step_ns = 0;     // dt of the next step

@@ -33,8 +33,10 @@ PlannerConfig loadPlannerConfig(const std::string& path) {
   if (cl.IsDefined() && !cl.IsNull()) {
     r.onlyKeys(cl, "closed_loop",
                {"kp", "ki", "max_integral_velocity", "default_speed", "tolerance", "lateral_gain",
-                "correction_time_constant", "localization_timeout", "step_on_pose"});
+                "correction_time_constant", "localization_timeout", "step_on_pose", "omega_about_localized_axis"});
     c.step_on_pose = r.boolean(cl, "closed_loop", "step_on_pose", c.step_on_pose);
+    c.omega_about_localized_axis =
+        r.boolean(cl, "closed_loop", "omega_about_localized_axis", c.omega_about_localized_axis);
   }
   c.closed_loop.kp = r.positive(cl, "closed_loop", "kp", c.closed_loop.kp);
   c.closed_loop.ki = r.positive(cl, "closed_loop", "ki", c.closed_loop.ki);

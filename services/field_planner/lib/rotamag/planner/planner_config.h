@@ -15,6 +15,8 @@ struct PlannerConfig {
   PlannerLimits limits;
   PathFollowerConfig closed_loop;            // position goals and paths on localized poses
   double localization_timeout = 0.5;         // [s] no pose for this long -> stop commanding motion
+  bool omega_about_localized_axis = false;  // closed loop: Omega least-squares about the localized x_h
+                                            // (the axis the swimmer has), not the commanded x~ (issue 8)
   bool step_on_pose = true;                  // closed loop: step at once when a pose arrives (latency), not
                                              // only at rate_hz (docs/performance.md, end-to-end latency)
 };

@@ -41,6 +41,13 @@ void VelocityPlanner::setRequestedVelocity(const Vec3& velocity) {
   out_.active = true;
 }
 
+void VelocityPlanner::setMeasuredAxis(const Vec3& axis) {
+  const double n = axis.norm();
+  if (!axis.allFinite() || !(n > 0.5) || n > 2) return;  // not a unit axis: ignored
+  measured_axis_ = axis / n;
+  has_measured_axis_ = true;
+}
+
 void VelocityPlanner::stop() {
   out_ = PlannerOutput{};
   smoothed_.setZero();
@@ -99,15 +106,19 @@ const PlannerOutput& VelocityPlanner::step(double dt) {
   have_axis_ = true;
   out_.axis_settled = axis_ == target_axis;
   out_.axis = axis_;
-  out_.omega_unlimited = omegaAbout(smoothed_, axis_);
-  double omega = omegaAbout(target_velocity, axis_);
+  // About the axis the device has, where it is localized (in the commanded axis' hemisphere: the same spin).
+  out_.omega_about_measured_axis = has_measured_axis_;
+  const Vec3 propulsion_axis =
+      has_measured_axis_ ? Vec3(measured_axis_.dot(axis_) < 0 ? -measured_axis_ : measured_axis_) : axis_;
+  out_.omega_unlimited = omegaAbout(smoothed_, propulsion_axis);
+  double omega = omegaAbout(target_velocity, propulsion_axis);
   if (std::abs(omega) > omega_max) {  // while turning the best Omega may exceed the guard: clamp it
     omega = std::copysign(omega_max, omega);
     out_.step_out_limited = true;
   }
   out_.omega = omega;
   out_.commanded_velocity = target_velocity;
-  out_.model_velocity = helicalVelocity(axis_, omega, cal_.gravity_direction, cal_.weight, cal_.mobility);
+  out_.model_velocity = helicalVelocity(propulsion_axis, omega, cal_.gravity_direction, cal_.weight, cal_.mobility);
   return out_;
 }
 

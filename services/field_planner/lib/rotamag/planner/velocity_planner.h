@@ -30,6 +30,7 @@ struct PlannerOutput {
   double omega = 0;                         // signed Omega after the guard [rad/s]
   double omega_unlimited = 0;               // signed Omega the capped velocity alone would need about axis
   bool axis_settled = true;                 // axis equals the solution's (false while turning)
+  bool omega_about_measured_axis = false;   // omega was solved about the localized x_h
   bool step_out_limited = false;
   bool active = false;                      // false: no field should be commanded
 };
@@ -42,6 +43,12 @@ class VelocityPlanner {
   void setRequestedVelocity(const Vec3& velocity);
   // Stop commanding motion: inactive until the next request; the smoothed velocity restarts from hover.
   void stop();
+
+  // The device's axis x_h as localized (closed loop), or none. While set, Omega is the least-squares best about
+  // the device's actual axis, not the commanded one: the swimmer propels along the axis it has (seed ch.2
+  // assumption (ii) holds only once x_h has followed x~, which at low Omega takes seconds; issue 8).
+  void setMeasuredAxis(const Vec3& axis);
+  void clearMeasuredAxis() { has_measured_axis_ = false; }
 
   // Advances the acceleration-capped velocity by dt and solves for the field.
   const PlannerOutput& step(double dt);
@@ -61,6 +68,8 @@ class VelocityPlanner {
   Vec3 smoothed_ = Vec3::Zero();
   Vec3 axis_ = Vec3::UnitZ();     // present commanded axis
   bool have_axis_ = false;        // false: the next step takes the solution's axis at once (field at zero)
+  Vec3 measured_axis_ = Vec3::UnitZ();
+  bool has_measured_axis_ = false;
   PlannerOutput out_;
 };
 

@@ -3,8 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "rotamag/config/coil_config.h"
-#include "rotamag/config/yaml_reader.h"
+#include "rotamag/config/coil_config.h"  // ConfigError
 
 namespace rotamag::vision {
 
@@ -41,26 +40,28 @@ double DeviceGeometry::boundingRadius() const {
   return std::max(helix, std::abs(head_offset) + head_radius);
 }
 
-DeviceGeometry loadDeviceGeometry(const std::string& path) {
-  const YamlReader r(path);
-  const YAML::Node root = loadYamlFile(path);
+DeviceGeometry deviceGeometry(const rotamag::DeviceDescription& d) {
   DeviceGeometry g;
-  const YAML::Node h = r.require(root, "", "helix");
-  g.turns = r.requiredNumber(h, "helix", "turns");
-  g.helix_radius = r.requiredNumber(h, "helix", "radius");
-  g.pitch = r.requiredNumber(h, "helix", "pitch");
-  g.filament_radius = r.requiredNumber(h, "helix", "filament_radius");
-  if (const YAML::Node hd = root["head"]; hd.IsDefined()) {
-    g.head_radius = r.requiredNumber(hd, "head", "radius");
-    g.head_offset = r.requiredNumber(hd, "head", "offset");
-  } else {
-    g.head_radius = 0;
-    g.head_offset = 0;
+  switch (d.type) {
+    case rotamag::DeviceType::kHelicalSwimmer:
+      g.turns = d.turns;
+      g.helix_radius = d.helix_radius;
+      g.pitch = d.pitch;
+      g.filament_radius = d.filament_radius;
+      g.head_radius = d.head_radius;
+      g.head_offset = d.head_offset;
+      return g;
   }
+  throw ConfigError((d.source_file.empty() ? std::string("device") : d.source_file) + ": type: '" +
+                    rotamag::deviceTypeName(d.type) + "' has no camera-side geometry");
+}
+
+DeviceGeometry loadDeviceGeometry(const std::string& path) {
+  const DeviceGeometry g = deviceGeometry(rotamag::loadDeviceFile(path));
   try {
     g.validate();
   } catch (const ConfigError& e) {
-    r.fail(root, "helix/head", e.what());
+    throw ConfigError(path + ": helix/head: " + e.what());
   }
   return g;
 }

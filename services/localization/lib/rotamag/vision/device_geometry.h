@@ -8,6 +8,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "rotamag/config/device_file.h"
+
 namespace rotamag::vision {
 
 struct DeviceGeometry {
@@ -29,8 +31,13 @@ struct DeviceGeometry {
   double boundingRadius() const;
 };
 
-// Reads `helix:` {turns, radius, pitch, filament_radius} and `head:` {radius, offset} from a device file such as
-// deploy/config/devices/swimmer.yaml (other keys of that file are the plant's and are ignored here).
+// The camera-side geometry of a device description: its helix {turns, radius, pitch, filament_radius} and head
+// {radius, offset} (no head: radius 0). Throws ConfigError for a device type this model cannot draw.
+DeviceGeometry deviceGeometry(const rotamag::DeviceDescription& device);
+
+// A device file such as deploy/config/devices/swimmer.yaml read by the one device-file reader
+// (rotamag::loadDeviceFile, common/config): the whole file is validated, so a misspelt key is the same error
+// "file:line: key: ..." here as in the plant; then deviceGeometry() and validate().
 DeviceGeometry loadDeviceGeometry(const std::string& path);
 
 // A device as placed in the world (ground truth: rotamag/device/ground_truth).

@@ -1,4 +1,4 @@
-// plant.yaml and device files -> PlantConfig / DeviceSpec, validated on load.
+// plant.yaml -> PlantConfig, validated on load; the device files it lists go through rotamag::loadDeviceFile.
 #include "rotamag/plant/plant_config.h"
 
 #include <cmath>
@@ -17,112 +17,9 @@ std::string num(double v) {
   return os.str();
 }
 
-void readMagnet(const YamlReader& y, const YAML::Node& n, DeviceSpec& s) {
-  y.requireMap(n, "magnet");
-  y.onlyKeys(n, "magnet", {"direction", "moment", "remanence", "radius", "length"});
-  s.dipole_direction = y.vec3(n, "magnet", "direction", s.dipole_direction);
-  if (s.dipole_direction.norm() < 1e-12) y.fail(n["direction"], "magnet.direction", "must not be the zero vector");
-  s.dipole_direction.normalize();
-  const bool has_moment = y.has(n, "moment");
-  const bool has_geometry = y.has(n, "remanence") || y.has(n, "radius") || y.has(n, "length");
-  if (has_moment && has_geometry)
-    y.fail(n, "magnet", "give either 'moment' or 'remanence' + 'radius' + 'length', not both");
-  if (has_moment) {
-    s.moment = y.requiredPositive(n, "magnet", "moment");
-  } else if (has_geometry) {
-    // Uniformly magnetised cylinder: m = Br V / mu0.
-    const double br = y.requiredPositive(n, "magnet", "remanence");
-    const double r = y.requiredPositive(n, "magnet", "radius");
-    const double len = y.requiredPositive(n, "magnet", "length");
-    s.moment = br * kPi * r * r * len / kMu0;
-  } else {
-    y.fail(n, "magnet", "needs 'moment' [A m^2] or 'remanence' [T] + 'radius' [m] + 'length' [m]");
-  }
-}
-
 }  // namespace
 
-void validate(const DeviceSpec& s) {
-  const std::string where = (s.source_file.empty() ? std::string("device") : s.source_file) + ": ";
-  auto bad = [&](const std::string& what) { throw ConfigError(where + what); };
-  if (s.device_id.empty() || s.device_id.size() > 31) bad("device_id: must be 1..31 characters (IDL string<32>)");
-  if (!(s.turns > 0)) bad("helix.turns: must be > 0");
-  if (!(s.helix_radius > 0)) bad("helix.radius: must be > 0");
-  if (!(s.pitch > 0)) bad("helix.pitch: must be > 0");
-  if (!(s.filament_radius > 0) || s.filament_radius >= s.helix_radius)
-    bad("helix.filament_radius: must be > 0 and smaller than the helix radius (got " + num(s.filament_radius) + ")");
-  if (!(s.head_radius >= 0)) bad("head.radius: must be >= 0");
-  if (!std::isfinite(s.head_offset)) bad("head.offset: must be finite");
-  if (s.head_radius > 0 && std::abs(s.head_offset) < s.head_radius)
-    bad("head.offset: the head (radius " + num(s.head_radius) + " m) would contain O_h");
-  if (!(s.moment > 0) || !std::isfinite(s.moment)) bad("magnet.moment: must be > 0");
-  if (std::abs(s.dipole_direction.norm() - 1.0) > 1e-9) bad("magnet.direction: must be a unit vector");
-  if (!(s.mass > 0)) bad("mass: must be > 0");
-  if (!(s.volume > 0)) bad("volume: must be > 0");
-  if (!std::isfinite(s.com_offset)) bad("center_of_mass_offset: must be finite");
-  if (s.resistance_model == ResistanceModel::kMeasured) {
-    if (!(s.measured.a11 > 0)) bad("measured.a11: must be > 0");
-    if (!(s.measured.a22 > 0)) bad("measured.a22: must be > 0");
-    if (!std::isfinite(s.measured.b11)) bad("measured.b11: must be finite");
-    if (!(s.measured.viscosity > 0)) bad("measured.viscosity: must be > 0");
-  }
-}
-
-DeviceSpec loadDeviceSpec(const std::string& path) {
-  const YamlReader y(path);
-  const YAML::Node root = loadYamlFile(path);
-  y.requireMap(root, "");
-  y.onlyKeys(root, "", {"device_id", "helix", "head", "magnet", "mass", "volume", "center_of_mass_offset",
-                        "resistance_model", "measured"});
-  DeviceSpec s;
-  s.source_file = path;
-  s.device_id = y.requiredNonEmptyString(root, "", "device_id");
-
-  const YAML::Node helix = y.require(root, "", "helix");
-  y.requireMap(helix, "helix");
-  y.onlyKeys(helix, "helix", {"turns", "radius", "pitch", "filament_radius"});
-  s.turns = y.requiredPositive(helix, "helix", "turns");
-  s.helix_radius = y.requiredPositive(helix, "helix", "radius");
-  s.pitch = y.requiredPositive(helix, "helix", "pitch");
-  s.filament_radius = y.requiredPositive(helix, "helix", "filament_radius");
-
-  const YAML::Node head = root["head"];
-  if (head.IsDefined() && !head.IsNull()) {
-    y.requireMap(head, "head");
-    y.onlyKeys(head, "head", {"radius", "offset"});
-    s.head_radius = y.requiredPositive(head, "head", "radius");
-    s.head_offset = y.requiredNumber(head, "head", "offset");
-  } else {
-    s.head_radius = 0.0;
-    s.head_offset = 0.0;
-  }
-
-  readMagnet(y, y.require(root, "", "magnet"), s);
-  s.mass = y.requiredPositive(root, "", "mass");
-  s.volume = y.requiredPositive(root, "", "volume");
-  s.com_offset = y.number(root, "", "center_of_mass_offset", 0.0);
-
-  const std::string model =
-      y.has(root, "resistance_model") ? y.requiredNonEmptyString(root, "", "resistance_model") : "rft";
-  if (model == "rft") {
-    s.resistance_model = ResistanceModel::kRft;
-  } else if (model == "measured") {
-    s.resistance_model = ResistanceModel::kMeasured;
-  } else {
-    y.fail(root["resistance_model"], "resistance_model", "must be 'rft' or 'measured' (got '" + model + "')");
-  }
-  const YAML::Node measured = root["measured"];
-  if (measured.IsDefined() && !measured.IsNull()) {
-    y.requireMap(measured, "measured");
-    y.onlyKeys(measured, "measured", {"a11", "a22", "b11", "viscosity"});
-    s.measured.a11 = y.positive(measured, "measured", "a11", s.measured.a11);
-    s.measured.a22 = y.positive(measured, "measured", "a22", s.measured.a22);
-    s.measured.b11 = y.number(measured, "measured", "b11", s.measured.b11);
-    s.measured.viscosity = y.positive(measured, "measured", "viscosity", s.measured.viscosity);
-  }
-  validate(s);
-  return s;
-}
+DeviceSpec loadDeviceSpec(const std::string& path) { return loadDeviceFile(path); }
 
 void validate(const PlantConfig& c) {
   const std::string where = (c.source_file.empty() ? std::string("plant config") : c.source_file) + ": ";

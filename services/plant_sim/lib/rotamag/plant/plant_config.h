@@ -1,11 +1,13 @@
 #pragma once
 // Plant simulator configuration: deploy/config/plant.yaml (fluid, gravity, coils, amplifier dynamics,
-// devices, integration, publishing, cameras) and the device files it lists (deploy/config/devices/*.yaml).
-// Validated on load; every error is a rotamag::ConfigError naming the file, the key and the reason.
+// devices, integration, publishing, cameras) and the device files it lists (deploy/config/devices/*.yaml, read by
+// rotamag::loadDeviceFile in common/config). Validated on load; every error is a rotamag::ConfigError naming the
+// file, the key and the reason.
 #include <string>
 #include <vector>
 
 #include "rotamag/config/coil_config.h"
+#include "rotamag/config/device_file.h"
 #include "rotamag/util/types.h"
 
 namespace rotamag::plant {
@@ -16,37 +18,12 @@ struct FluidConfig {
   double density = 1360.0;  // rho [kg/m^3]
 };
 
-enum class ResistanceModel { kRft, kMeasured };
-
-// The entries of eq 35 the seed measured by sinking/hover experiments (ch.2 sec.4.3), in corn syrup.
-struct MeasuredResistance {
-  double a11 = 0.42;        // [N s/m]
-  double a22 = 4.4;         // [N s/m]
-  double b11 = -3.9e-5;     // [N s]
-  double viscosity = 2.5;   // [Pa s] of the fluid they were measured in (entries scale linearly with eta)
-};
-
-// One device file: geometry, magnet, mass and the choice of resistance model. Fluid-independent.
-struct DeviceSpec {
-  std::string device_id;
-  std::string source_file;
-  // Helix (seed ch.2 fig.2): right-handed, x_h along the axis, origin O_h at the helix centre.
-  double turns = 3.5;              // n
-  double helix_radius = 420e-6;    // r_h [m]
-  double pitch = 1e-3;             // axial advance per turn [m]; tan(theta) = 2 pi r_h / pitch
-  double filament_radius = 0.1e-3; // equivalent round-filament radius for the slender-body drag [m]
-  // Spherical head of radius r_m with centre at k = head_offset x_h (eqs 31-34).
-  double head_radius = 0.4726e-3;  // [m]
-  double head_offset = -2.25e-3;   // signed along x_h [m]; negative = behind O_h (swimming is along +x_h)
-  // Magnet at the head centre, dipole fixed in the helix frame.
-  Vec3 dipole_direction = Vec3::UnitZ();  // unit, helix frame
-  double moment = 5.0e-4;          // |m| [A m^2]
-  double mass = 8.9e-6;            // [kg]
-  double volume = 1.31e-9;         // displaced volume for buoyancy [m^3]
-  double com_offset = 0.0;         // centre of mass less buoyancy along x_h from O_h [m] (weight acts there)
-  ResistanceModel resistance_model = ResistanceModel::kRft;
-  MeasuredResistance measured;     // used when resistance_model = measured
-};
+// A device file is read by the one reader in common/ (rotamag/config/device_file.h), shared with the localization;
+// the plant's names for it are aliases, so DeviceSpec, ResistanceModel::kMeasured, loadDeviceSpec and
+// validate(DeviceSpec) keep working.
+using ResistanceModel = ::rotamag::ResistanceModel;
+using MeasuredResistance = ::rotamag::MeasuredResistance;
+using DeviceSpec = ::rotamag::DeviceDescription;
 
 struct DevicePlacement {
   std::string file;                // as written in plant.yaml
@@ -91,10 +68,13 @@ struct PlantConfig {
 };
 
 PlantConfig loadPlantConfig(const std::string& path);
+// rotamag::loadDeviceFile under the plant's name.
 DeviceSpec loadDeviceSpec(const std::string& path);
 
 // Validation shared by the loaders and by code that builds configurations directly (tests, benches).
-void validate(const DeviceSpec& spec);
+// validate(DeviceSpec) is rotamag::validate(DeviceDescription) (a using-declaration, so unqualified calls that also
+// find it by argument-dependent lookup are not ambiguous).
+using ::rotamag::validate;
 void validate(const PlantConfig& config);
 
 }  // namespace rotamag::plant
