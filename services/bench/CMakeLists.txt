@@ -16,4 +16,3 @@ add_executable(rotamag-scenario scenario_main.cpp scenario_dds.cpp)
 target_link_libraries(rotamag-scenario PRIVATE rotamag_bench_lib rotamag_dds CLI11::CLI11 spdlog::spdlog)
 
 set_target_properties(rotamag-bench rotamag-scenario PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-add_subdirectory(sensitivity)

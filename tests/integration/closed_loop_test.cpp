@@ -63,10 +63,7 @@ void runClosedLoop(double viscosity_scale, const std::string& name, const std::s
 
   // Hover in open loop while the localization settles, then a goal at the current position, held within
   // +-50 um.
-  s.sendVelocity(Vec3::Zero());
-  s.advance(3);
-  const Vec3 p0 = positionNow(s);
-  sendPathAccepted(s, {{p0, 0.0}});
+  const Vec3 p0 = holdWhereItIs(s, 3);
   s.advance(12);  // let the integral learn the model error
   const auto hold = s.record(15.0);
   ASSERT_GT(hold.size(), 1000u) << s.logs();
@@ -194,9 +191,7 @@ TEST(ClosedLoop, LocalizationLostStopsMotion) {
   o.start_localization = true;
   BenchStack s(o);
   s.waitReady(30.0);
-  s.sendVelocity(Vec3::Zero());
-  s.advance(2);
-  sendPathAccepted(s, {{positionNow(s), 0.0}});
+  holdWhereItIs(s, 2);
   s.advance(3);
   // Provenance for the end-to-end latency: in closed loop every coil command names the camera frame behind
   // the setpoint in force, a frame the localization published a pose for, taken moments ago.
@@ -275,10 +270,7 @@ TEST(ClosedLoop, DISABLED_HoldTrace) {
   o.start_localization = true;
   BenchStack s(o);
   s.waitReady(30.0);
-  s.sendVelocity(Vec3::Zero());
-  s.advance(3);
-  const Vec3 p0 = positionNow(s);
-  sendPathAccepted(s, {{p0, 0.0}});
+  const Vec3 p0 = holdWhereItIs(s, 3);
   double worst = 0, ang_sum = 0;
   int n = 0;
   const bool quiet = std::getenv("DIAG_QUIET") != nullptr;

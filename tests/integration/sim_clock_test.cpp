@@ -55,10 +55,7 @@ ClosedLoopFigures closedLoopRun(const std::string& name, bool simulated) {
   o.start_localization = true;
   BenchStack s(o);
   s.waitReady(30.0);
-  s.sendVelocity(Vec3::Zero());
-  s.advance(2.0);
-  const Vec3 p0 = positionNow(s);
-  sendPathAccepted(s, {{p0, 0.0}});
+  const Vec3 p0 = holdWhereItIs(s, 2.0);
   s.advance(6.0);
   ClosedLoopFigures f;
   auto [hold, poses] = s.recordWithPoses(8.0);

@@ -338,6 +338,14 @@ void sendPathAccepted(BenchStack& s, const std::vector<std::pair<Vec3, double>>&
   throw std::runtime_error("planner never accepted the path\n" + s.logs());
 }
 
+Vec3 holdWhereItIs(BenchStack& s, double hover_s) {
+  s.sendVelocity(Vec3::Zero());
+  s.advance(hover_s);
+  const Vec3 p0 = positionNow(s);
+  sendPathAccepted(s, {{p0, 0.0}});
+  return p0;
+}
+
 Vec3 fitVelocity(const std::vector<TimedPosition>& samples) {
   const auto v = leastSquaresVelocity(samples.begin(), samples.end(), [](const TimedPosition& s) { return s.t; },
                                       [](const TimedPosition& s) { return s.p; });

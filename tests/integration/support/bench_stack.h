@@ -119,6 +119,9 @@ Vec3 positionNow(const BenchStack& s);
 // Sends a path and waits (bounded, test time) until the planner reports position mode, re-sending as an operator
 // would if the planner had no fresh pose yet; throws if it never does.
 void sendPathAccepted(BenchStack& s, const std::vector<std::pair<Vec3, double>>& path);
+// Hovers in open loop for `hover_s` (the localization settles), then holds the localized position in closed
+// loop; returns that position (the goal).
+Vec3 holdWhereItIs(BenchStack& s, double hover_s);
 
 // Least-squares velocity of a position record [m/s].
 Vec3 fitVelocity(const std::vector<TimedPosition>& samples);

@@ -167,7 +167,6 @@ TEST(FieldPlanner, LocalizationLossStopsAndDisablesOnce) {
   loop.run(1.0);
   ASSERT_TRUE(p.positionMode(id));
   loop.feed_poses = false;  // the cameras go dark
-  const int64_t lost_at = loop.now;
   sink.clear();
   loop.run(2.0);
   EXPECT_FALSE(p.positionMode(id));
@@ -190,7 +189,6 @@ TEST(FieldPlanner, LocalizationLossStopsAndDisablesOnce) {
   // The timeout acted within one tick of localization_timeout (0.5 s) after the last pose.
   const double ticks_enabled = last_enabled + 1;
   EXPECT_NEAR(ticks_enabled / cfg.rate_hz, cfg.localization_timeout, 1.5 / cfg.rate_hz);
-  (void)lost_at;
   // Nothing resumes by itself when poses return: a new command is needed.
   loop.feed_poses = true;
   sink.clear();

@@ -40,6 +40,14 @@ Vec3 validatedGravityUnit(const Vec3& gravity_direction, double weight) {
   return gravity_direction / gn;
 }
 
+// The rotation axis as a unit vector; throws if non-finite or zero.
+Vec3 validatedUnitAxis(const Vec3& axis) {
+  requireFinite(axis, "axis");
+  const double an = axis.norm();
+  if (an == 0) throw std::invalid_argument("axis must be nonzero");
+  return axis / an;
+}
+
 // The horizontal (normal to g^) direction closest to world x, or to world y when g^ is (nearly) along x.
 Vec3 horizontalAxis(const Vec3& g_hat) {
   Vec3 axis = Vec3::UnitX() - g_hat.dot(Vec3::UnitX()) * g_hat;
@@ -97,25 +105,19 @@ HelicalVelocitySolution solveHelicalVelocity(const Vec3& velocity, const Vec3& g
 double helicalOmegaForAxis(const Vec3& velocity, const Vec3& axis, const Vec3& gravity_direction, double weight,
                            const HelicalMobility& mobility) {
   requireFinite(velocity, "velocity");
-  requireFinite(axis, "axis");
   validateMobility(mobility);
   const Vec3 g_hat = validatedGravityUnit(gravity_direction, weight);
-  const double an = axis.norm();
-  if (an == 0) throw std::invalid_argument("axis must be nonzero");
-  const Vec3 x = axis / an;
+  const Vec3 x = validatedUnitAxis(axis);
   // d/dOmega |v - v54(x, Omega)|^2 = 0  <=>  x.v = d11 (f.x) + e11 Omega   (eq 54 dotted with x).
   return (velocity.dot(x) - mobility.d11 * weight * g_hat.dot(x)) / mobility.e11;
 }
 
 Vec3 helicalVelocity(const Vec3& axis, double omega, const Vec3& gravity_direction, double weight,
                      const HelicalMobility& mobility) {
-  requireFinite(axis, "axis");
   requireFinite(omega, "omega");
   validateMobility(mobility);
   const Vec3 g_hat = validatedGravityUnit(gravity_direction, weight);
-  const double an = axis.norm();
-  if (an == 0) throw std::invalid_argument("axis must be nonzero");
-  const Vec3 x = axis / an;
+  const Vec3 x = validatedUnitAxis(axis);
   const Vec3 f = weight * g_hat;
   const double fx = f.dot(x);
   // Eq 54.

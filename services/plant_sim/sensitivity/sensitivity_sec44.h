@@ -15,7 +15,7 @@
 // gross weight 8.7e-5 N. "Angle 10% less" is per cent of the commanded 30 deg (27 deg), not 10 points: the same
 // convention as fig.7's caption (20 deg for 30 deg commanded = "33% error in direction").
 //
-// Header-only, used by services/bench/sensitivity (rotamag-sensitivity) and tests/unit/plant/test_sensitivity_sec44.cpp.
+// Header-only, used by services/plant_sim/sensitivity (rotamag-sensitivity) and tests/unit/plant/test_sensitivity_sec44.cpp.
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <algorithm>
