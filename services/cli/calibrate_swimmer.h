@@ -5,7 +5,7 @@
 // routine runs against the DDS bench, a real rig, or a model in a unit test.
 #include <functional>
 #include <string>
-#include "rotamag/planner/device_calibration.h"
+#include "rotamag/config/device_calibration.h"
 
 namespace rotamag {
 

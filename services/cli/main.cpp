@@ -24,7 +24,7 @@
 #include "rotamag/msg/coilPubSubTypes.h"
 #include "rotamag/msg/devicePubSubTypes.h"
 #include "rotamag/msg/healthPubSubTypes.h"
-#include "rotamag/planner/device_calibration.h"
+#include "rotamag/config/device_calibration.h"
 #include "rotamag/vision/camera_calibration.h"
 #include "solve_commands.h"
 #include "waypoints_file.h"

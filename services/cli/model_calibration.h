@@ -3,7 +3,7 @@
 // resistance the plant simulator integrates (seed ch.2 eqs 15-38), reduced to d11, d22, e11 (eq 40-41),
 // the net weight, and the step-out frequency m|B|/c_eff at the given field magnitude.
 #include <string>
-#include "rotamag/planner/device_calibration.h"
+#include "rotamag/config/device_calibration.h"
 
 namespace rotamag {
 

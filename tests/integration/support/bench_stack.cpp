@@ -13,7 +13,7 @@
 
 #include "model_calibration.h"
 #include "rotamag/dds/msg_convert.h"
-#include "rotamag/planner/device_calibration.h"
+#include "rotamag/config/device_calibration.h"
 #include "rotamag/util/velocity_fit.h"
 
 namespace rotamag::testing {

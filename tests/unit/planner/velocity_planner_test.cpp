@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "rotamag/config/coil_config.h"
-#include "rotamag/planner/device_calibration.h"
+#include "rotamag/config/device_calibration.h"
 #include "rotamag/planner/velocity_planner.h"
 
 using namespace rotamag;

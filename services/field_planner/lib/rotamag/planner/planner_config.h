@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 #include "rotamag/control/path_follower.h"
-#include "rotamag/planner/device_calibration.h"
+#include "rotamag/config/device_calibration.h"
 #include "rotamag/planner/velocity_planner.h"
 
 namespace rotamag {

@@ -9,7 +9,7 @@
 // the swimmer's axis can follow, seed ch.2 sec.5 (iii) and assumption (ii)); meanwhile Omega is the least-
 // squares best for the present axis (helicalOmegaForAxis). At the non-unique point v = d22 f the axis is
 // kept and Omega is the one that solves eq 54 about it: no fixed fallback axis.
-#include "rotamag/planner/device_calibration.h"
+#include "rotamag/config/device_calibration.h"
 
 namespace rotamag {
 

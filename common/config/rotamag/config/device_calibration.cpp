@@ -1,4 +1,4 @@
-#include "rotamag/planner/device_calibration.h"
+#include "rotamag/config/device_calibration.h"
 
 #include <cmath>
 #include <fstream>
