@@ -15,8 +15,10 @@ foreach(svc rotamag-plant-sim rotamag-coil-drive rotamag-field-planner)
   endif()
 endforeach()
 
-# One ctest entry per test case, each on its own DDS domain (150 + index), so they can run in parallel.
-set(ROTAMAG_INTEGRATION_DOMAIN 150)
+# One ctest entry per test case, each on its own DDS domain (base + index), so they can run in parallel. Two
+# build trees testing at once on one machine take different bases (-DROTAMAG_INTEGRATION_DOMAIN_BASE=...).
+set(ROTAMAG_INTEGRATION_DOMAIN_BASE 150 CACHE STRING "first DDS domain of the integration tests")
+set(ROTAMAG_INTEGRATION_DOMAIN ${ROTAMAG_INTEGRATION_DOMAIN_BASE})
 function(rotamag_integration_test exe name)
   math(EXPR dom "${ROTAMAG_INTEGRATION_DOMAIN} + 1")
   set(ROTAMAG_INTEGRATION_DOMAIN ${dom} PARENT_SCOPE)
