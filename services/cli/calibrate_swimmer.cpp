@@ -6,6 +6,10 @@
 
 namespace rotamag {
 
+std::vector<AxisSample> SwimmerExperiment::recordAxis(const Vec3&, double, double) {
+  throw std::runtime_error("this experiment cannot measure the device's axis");
+}
+
 SwimmerCalibrationResult calibrateHelicalSwimmer(SwimmerExperiment& experiment,
                                                  const SwimmerCalibrationSettings& s) {
   if (!(s.weight > 0) || !std::isfinite(s.weight))

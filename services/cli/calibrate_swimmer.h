@@ -5,9 +5,15 @@
 // routine runs against the DDS bench, a real rig, or a model in a unit test.
 #include <functional>
 #include <string>
+#include <vector>
 #include "rotamag/config/device_calibration.h"
 
 namespace rotamag {
+
+struct AxisSample {
+  double t = 0;                 // [s]
+  Vec3 axis = Vec3::UnitX();    // x_h (unit, world)
+};
 
 class SwimmerExperiment {
  public:
@@ -16,6 +22,9 @@ class SwimmerExperiment {
   // about it (omega = 0: hold a static field so omega_device = 0), let it settle and return the measured
   // mean world velocity [m/s].
   virtual Vec3 measureVelocity(const Vec3& axis, double omega) = 0;
+  // Rotate about `axis` at `omega` for `seconds` (omega = 0: a static field) and return the device's axis x_h
+  // as measured meanwhile (issue 8's axis-response calibration). Default: the experiment cannot see the axis.
+  virtual std::vector<AxisSample> recordAxis(const Vec3& axis, double omega, double seconds);
 };
 
 struct SwimmerCalibrationSettings {

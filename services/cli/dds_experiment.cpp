@@ -23,6 +23,7 @@ struct DdsSwimmerExperiment::Impl {
   std::mutex mutex;
   bool recording = false;
   std::vector<std::pair<double, Vec3>> samples;  // (t [s], position [m])
+  std::vector<AxisSample> axes;                   // x_h while recording
   // On a simulated bench the experiment takes part in the lock-step: its 50 Hz setpoints come at model instants.
   std::unique_ptr<dds::ServiceClock> clock;
 
@@ -33,14 +34,17 @@ struct DdsSwimmerExperiment::Impl {
     if (s.use_poses) {
       poses = node.makeReader<msg::DevicePosePubSubType>(
           dds::topic::kDevicePose, "stream", [this](const msg::DevicePose& m, const auto&) {
-            if (m.device_id().to_string() == s.device_id)
-              record(m.frame_stamp_ns(), Vec3(m.position().x(), m.position().y(), m.position().z()));
+            if (m.device_id().to_string() != s.device_id) return;
+            record(m.frame_stamp_ns(), Vec3(m.position().x(), m.position().y(), m.position().z()));
+            if (m.axis_valid()) recordAxis(m.frame_stamp_ns(), Vec3(m.axis().x(), m.axis().y(), m.axis().z()));
           });
     } else {
       truth = node.makeReader<msg::DeviceStatePubSubType>(
           dds::topic::kGroundTruth, "stream", [this](const msg::DeviceState& m, const auto&) {
-            if (m.device_id().to_string() == s.device_id)
-              record(m.header().stamp_ns(), Vec3(m.position().x(), m.position().y(), m.position().z()));
+            if (m.device_id().to_string() != s.device_id) return;
+            record(m.header().stamp_ns(), Vec3(m.position().x(), m.position().y(), m.position().z()));
+            const auto& q = m.orientation();  // world_R_helix: x_h is the body x axis
+            recordAxis(m.header().stamp_ns(), Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()) * Vec3::UnitX());
           });
     }
   }
@@ -48,6 +52,11 @@ struct DdsSwimmerExperiment::Impl {
   void record(int64_t stamp_ns, const Vec3& p) {
     std::lock_guard<std::mutex> lock(mutex);
     if (recording) samples.emplace_back(stamp_ns * 1e-9, p);
+  }
+
+  void recordAxis(int64_t stamp_ns, const Vec3& axis) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (recording && axis.allFinite() && axis.norm() > 0.5) axes.push_back({stamp_ns * 1e-9, axis.normalized()});
   }
 
   // Publishes the setpoint at 50 Hz for `seconds` (the drive's watchdog wants a steady stream).
@@ -108,6 +117,21 @@ Vec3 DdsSwimmerExperiment::measureVelocity(const Vec3& axis, double omega) {
     m.recording = false;
   }
   return m.slope();
+}
+
+std::vector<AxisSample> DdsSwimmerExperiment::recordAxis(const Vec3& axis, double omega, double seconds) {
+  Impl& m = *impl_;
+  {
+    std::lock_guard<std::mutex> lock(m.mutex);
+    m.axes.clear();
+    m.samples.clear();
+    m.recording = true;
+  }
+  m.hold(axis, omega, seconds);
+  std::lock_guard<std::mutex> lock(m.mutex);
+  m.recording = false;
+  if (m.axes.empty()) throw std::runtime_error("no axis measurements of device '" + m.s.device_id + "'");
+  return m.axes;
 }
 
 }  // namespace rotamag

@@ -3,6 +3,7 @@
 // device's velocity from its positions (ground truth in simulation, or localized poses on a real rig).
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "calibrate_swimmer.h"
 #include "rotamag/dds/node.h"
@@ -24,6 +25,7 @@ class DdsSwimmerExperiment : public SwimmerExperiment {
   DdsSwimmerExperiment(dds::Node& node, DdsExperimentSettings settings);
   ~DdsSwimmerExperiment() override;
   Vec3 measureVelocity(const Vec3& axis, double omega) override;
+  std::vector<AxisSample> recordAxis(const Vec3& axis, double omega, double seconds) override;
 
  private:
   struct Impl;

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include "axis_response.h"
 #include "calibrate_swimmer.h"
 #include "dds_experiment.h"
 #include "model_calibration.h"
@@ -225,6 +226,22 @@ int run(int argc, char** argv) {
   cal_model->add_option("--field", model_field, "field magnitude the planner will use [T]");
   cal_model->add_option("--out", out_path, "calibration YAML to write")->required();
 
+  auto* cal_axis = calibrate->add_subcommand("axis-response",
+      "against the running bench or rig: hover at the calibration's Omega, step x~, measure how fast x_h follows; "
+      "adds axis_response to the calibration file (the planner derives its gains from it)");
+  AxisResponseSettings as;
+  std::string axis_cal_path, axis_device = "swimmer1";
+  bool axis_poses = false;
+  double axis_step_deg = as.step_angle * 180 / kPi;
+  cal_axis->add_option("--calibration", axis_cal_path, "device calibration YAML to read and update")->required()
+      ->check(CLI::ExistingFile);
+  cal_axis->add_option("--device", axis_device, "device id on the bench (default swimmer1)");
+  cal_axis->add_option("--step", axis_step_deg, "step of x~ [deg]");
+  cal_axis->add_option("--settle", as.settle_time, "hover before the step [s]");
+  cal_axis->add_option("--record", as.record_time, "record after the step [s]");
+  cal_axis->add_flag("--poses", axis_poses, "measure x_h with localized poses instead of ground truth");
+  cal_axis->add_option("--out", out_path, "write here instead of updating --calibration");
+
   // calibrate-camera: OpenCV checkerboard calibration -> the camera YAML the localization reads.
   auto* cal_camera = app.add_subcommand("calibrate-camera",
       "calibrate a camera from checkerboard images (cv::calibrateCamera) and write its YAML");
@@ -300,6 +317,24 @@ int run(int argc, char** argv) {
       std::cout << r.report;
       saveDeviceCalibration(r.calibration, out_path, r.report);
       std::cout << "wrote " << out_path << std::endl;
+      return 0;
+    }
+    if (*cal_axis) {
+      DeviceCalibration c = loadDeviceCalibration(axis_cal_path);
+      as.step_angle = axis_step_deg * kPi / 180;
+      dds::shutdown::install();
+      dds::Node node("rotamag-calibrate");
+      DdsExperimentSettings xs;
+      xs.device_id = axis_device;
+      xs.use_poses = axis_poses;
+      xs.field_magnitude = c.field_magnitude;
+      DdsSwimmerExperiment exp(node, xs);
+      const AxisResponseResult r = measureAxisResponse(exp, c, as);
+      std::cout << r.report;
+      c.axis_response = r.response;
+      const std::string out = out_path.empty() ? axis_cal_path : out_path;
+      saveDeviceCalibration(c, out, c.source + "\naxis response: " + r.report);
+      std::cout << "wrote " << out << std::endl;
       return 0;
     }
     if (*cal_camera) {

@@ -90,9 +90,11 @@ int run(int argc, char** argv) {
     Clock& clk = clock.get();
     std::mutex mutex;  // guards the planner (DDS callbacks vs the loop)
     FieldPlanner planner(config, clk.nowNs());
-    for (const auto& d : config.devices)
+    for (const auto& d : config.devices) {
       spdlog::info("field-planner: device {} d11={:.4g} d22={:.4g} e11={:.4g} W={:.4g} N step-out {:.4g} rad/s",
                    d.device_id, d.mobility.d11, d.mobility.d22, d.mobility.e11, d.weight, d.step_out_frequency);
+      spdlog::info("field-planner: device {} closed loop: {}", d.device_id, planner.gains(d.device_id).summary);
+    }
     // closed_loop.step_on_pose: a pose for a device in position mode wakes the loop for a control step at
     // once, so the setpoint reflects the newest frame without waiting up to 1/rate_hz (end-to-end latency).
     bool pose_pending = false;

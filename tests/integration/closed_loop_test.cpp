@@ -57,6 +57,7 @@ void runClosedLoop(double viscosity_scale, const std::string& name, const std::s
   StackOptions o{name};
   o.plant_viscosity_scale = viscosity_scale;
   o.device_file = device_file;
+  o.measure_axis_response = !device_file.empty();  // the family: gains from each device's axis response
   o.start_localization = true;
   BenchStack s(o);
   s.waitReady(30.0);
@@ -267,6 +268,7 @@ TEST(ClosedLoop, DISABLED_HoldTrace) {
   if (const char* v = std::getenv("DIAG_KP")) o.planner_kp = std::atof(v);
   if (const char* v = std::getenv("DIAG_KI")) o.planner_ki = std::atof(v);
   if (const char* v = std::getenv("DIAG_AXIS_RATE")) o.planner_max_axis_rate = std::atof(v);
+  o.measure_axis_response = std::getenv("DIAG_FIXED") == nullptr;  // gains from the device (issue 8)
   o.start_localization = true;
   BenchStack s(o);
   s.waitReady(30.0);

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <iostream>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -227,4 +229,16 @@ TEST(HelmholtzBench, BadSetpointRejected) {
   bool reported = false;
   for (const auto& h : s.healthOf("coil-drive")) reported = reported || h.last_error().size() > 0;
   EXPECT_TRUE(reported) << "rejection not reported on rotamag/health";
+}
+
+// Diagnostic: the axis response of each swimmer of the family (DIAG_DEVICE), printed.
+TEST(HelmholtzBench, DISABLED_AxisResponseOf) {
+  StackOptions o{std::string("axis_response_") + (std::getenv("ROTAMAG_DOMAIN_ID") ? std::getenv("ROTAMAG_DOMAIN_ID") : "0")};
+  o.device_file = std::getenv("DIAG_DEVICE") ? std::getenv("DIAG_DEVICE") : "devices/swimmer_measured.yaml";
+  if (const char* v = std::getenv("DIAG_FIELD")) o.field_magnitude = std::atof(v);
+  o.measure_axis_response = true;
+  BenchStack s(o);
+  s.waitReady(30.0);
+  std::ifstream f(s.calibrationPath());
+  std::cout << f.rdbuf() << std::endl;
 }

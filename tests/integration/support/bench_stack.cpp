@@ -42,6 +42,20 @@ bool StackOptions::defaultSimClock() {
 }
 
 BenchStack::BenchStack(StackOptions options) : opt_(std::move(options)) {
+  // Calibrate first, as a lab would: the same plant and drive without planner or cameras, `rotamag calibrate
+  // axis-response` against it; its result goes into this stack's planner calibration.
+  AxisResponse axis_response;
+  if (opt_.measure_axis_response) {
+    StackOptions c = opt_;
+    c.name += "_axis";
+    c.measure_axis_response = false;
+    c.start_planner = false;
+    c.start_localization = false;
+    BenchStack calibration_bench(c);
+    calibration_bench.waitReady(30.0);
+    calibration_bench.runAxisResponseCalibration(600.0);
+    axis_response = loadDeviceCalibration(calibration_bench.calibrationPath()).axis_response;
+  }
   scratch_ = scratchDir(opt_.name);
   const fs::path config_dir = fs::path(sourceDir()) / "deploy" / "config";
 
@@ -80,10 +94,12 @@ BenchStack::BenchStack(StackOptions options) : opt_(std::move(options)) {
   writeYaml(plant, plant_yaml);
 
   // Planner: calibrated on the shipped (unscaled) model.
-  const DeviceCalibration cal = calibrationFromPlantModel(nominal_plant_yaml, "", opt_.field_magnitude);
+  DeviceCalibration cal = calibrationFromPlantModel(nominal_plant_yaml, "", opt_.field_magnitude);
+  cal.axis_response = axis_response;
   weight_ = cal.weight;
   free_sinking_ = cal.mobility.d11 * cal.weight;
   const std::string cal_yaml = scratch_ + "/swimmer1.yaml";
+  cal_yaml_ = cal_yaml;
   saveDeviceCalibration(cal, cal_yaml, "integration test: from the plant model");
   YAML::Node planner = YAML::LoadFile((config_dir / "planner.yaml").string());
   planner["devices"] = YAML::Node(YAML::NodeType::Sequence);
@@ -94,6 +110,7 @@ BenchStack::BenchStack(StackOptions options) : opt_(std::move(options)) {
   if (opt_.planner_ki > 0) planner["closed_loop"]["ki"] = opt_.planner_ki;
   if (opt_.planner_max_axis_rate > 0) planner["limits"]["max_axis_rate"] = opt_.planner_max_axis_rate;
   const std::string planner_yaml = scratch_ + "/planner.yaml";
+  planner_yaml_ = planner_yaml;
   writeYaml(planner, planner_yaml);
 
   YAML::Node drive = YAML::LoadFile((config_dir / "drive.yaml").string());
@@ -136,10 +153,8 @@ BenchStack::BenchStack(StackOptions options) : opt_(std::move(options)) {
       std::vector<std::string>{bin + "/rotamag-coil-drive", "--config", drive_yaml, "--coils",
                                (config_dir / "coils.yaml").string(), "--realtime"},
       env, scratch_ + "/drive.log");
-  if (opt_.start_planner)
-    planner_ = std::make_unique<ServiceProcess>(
-        "planner", std::vector<std::string>{bin + "/rotamag-field-planner", "--config", planner_yaml}, env,
-        scratch_ + "/planner.log");
+  env_ = env;
+  if (opt_.start_planner) startPlanner();
 
   if (opt_.start_localization)
     localization_ = std::make_unique<ServiceProcess>(
@@ -206,6 +221,29 @@ void BenchStack::advance(double seconds) {
     if (std::chrono::steady_clock::now() > wall_limit)
       throw std::runtime_error("the simulated clock stood still for 60 s of wall time\n" + logs());
   }
+}
+
+void BenchStack::startPlanner() {
+  planner_ = std::make_unique<ServiceProcess>(
+      "planner", std::vector<std::string>{binDir() + "/rotamag-field-planner", "--config", planner_yaml_}, env_,
+      scratch_ + "/planner.log");
+}
+
+void BenchStack::runAxisResponseCalibration(double timeout_s) {
+  ServiceProcess cli("calibrate",
+                     std::vector<std::string>{binDir() + "/rotamag", "calibrate", "axis-response", "--calibration",
+                                              cal_yaml_},
+                     env_, scratch_ + "/calibrate_axis.log");
+  // The CLI joins the lock-step; the test keeps advancing (bounded in model and in wall time).
+  const auto wall_end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  for (int i = 0; cli.running() && i < 1200; ++i) {
+    if (simulated()) advance(0.1);
+    else std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (std::chrono::steady_clock::now() > wall_end) break;
+  }
+  const int rc = cli.stop();
+  if (rc != 0) throw std::runtime_error("rotamag calibrate axis-response failed (" + std::to_string(rc) + "):\n" +
+                                       cli.logTail());
 }
 
 void BenchStack::waitReady(double timeout_s) {

@@ -2,6 +2,7 @@
 // Test support: the simulated Helmholtz bench as real processes on this test's DDS domain — plant simulator,
 // coil-current drive and (optionally) field planner — plus a test-side DDS node that sends commands and
 // records what the plant reports.
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -30,6 +31,10 @@ struct StackOptions {
   // shipped plant's. Plant, planner calibration (calibrate model) and localization geometry all use it, under
   // the ID swimmer1.
   std::string device_file;
+  // Issue 8's calibration step before the stack starts: `rotamag calibrate axis-response` on the same plant and
+  // drive (no planner, no cameras; ground truth) adds the device's measured axis response to the planner's
+  // calibration, from which the planner derives its gains.
+  bool measure_axis_response = false;
   // Planner closed-loop gains and axis rate for this stack; 0 = planner.yaml's.
   double planner_kp = 0, planner_ki = 0, planner_max_axis_rate = 0;
   // Simulated clock (lock-step on the plant's model time; docs/decisions.md): the physics does not depend on how
@@ -56,6 +61,7 @@ class BenchStack {
   const std::string& scratch() const { return scratch_; }
   double plannerWeight() const { return weight_; }
   double plannerFreeSinkingSpeed() const { return free_sinking_; }  // d11 W [m/s] of the planner's model
+  const std::string& calibrationPath() const { return cal_yaml_; }   // the planner's device calibration
 
   // Waits (bounded) until ground truth flows and the planner subscribes to velocity commands.
   void waitReady(double timeout_s = 20.0);
@@ -94,6 +100,10 @@ class BenchStack {
   std::string scratch_;
   double weight_ = 0;
   double free_sinking_ = 0;
+  std::string cal_yaml_, planner_yaml_;
+  std::map<std::string, std::string> env_;
+  void startPlanner();
+  void runAxisResponseCalibration(double timeout_s);  // on this stack: its calibration file gains axis_response
   std::unique_ptr<ServiceProcess> plant_, drive_, planner_, localization_;
   std::unique_ptr<dds::Writer<msg::PositionGoal>> goal_;
   std::unique_ptr<dds::Reader<msg::DevicePose>> pose_;

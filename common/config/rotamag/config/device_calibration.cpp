@@ -37,6 +37,14 @@ void DeviceCalibration::validate(const std::string& where) const {
   if (!(step_out_frequency > 0) || !std::isfinite(step_out_frequency)) bad("step_out_frequency must be finite and > 0");
   if (!(field_magnitude > 0) || !std::isfinite(field_magnitude)) bad("field_magnitude must be finite and > 0");
   if (!(max_axis_rate >= 0) || !std::isfinite(max_axis_rate)) bad("max_axis_rate must be finite and >= 0");
+  const AxisResponse& r = axis_response;
+  if (!(r.time_constant >= 0) || !std::isfinite(r.time_constant)) bad("axis_response.time_constant must be finite and >= 0");
+  if (r.measured()) {
+    if (!(r.omega > 0) || !std::isfinite(r.omega)) bad("axis_response.omega must be finite and > 0");
+    if (!(r.step > 0) || !(r.step < kPi)) bad("axis_response.step must be in (0, pi) rad");
+    if (!(r.steady_offset >= 0) || !(r.steady_offset <= kPi)) bad("axis_response.steady_offset must be in [0, pi] rad");
+    if (!(r.hover_offset >= 0) || !(r.hover_offset <= kPi)) bad("axis_response.hover_offset must be in [0, pi] rad");
+  }
 }
 
 DeviceCalibration loadDeviceCalibration(const std::string& path) {
@@ -63,6 +71,20 @@ DeviceCalibration loadDeviceCalibration(const std::string& path) {
   c.field_magnitude = positive(root, "field_magnitude", path);
   if (root["max_axis_rate"]) c.max_axis_rate = positive(root, "max_axis_rate", path);
   if (root["source"]) c.source = root["source"].as<std::string>();
+  if (const YAML::Node r = root["axis_response"]) {
+    if (!r.IsMap()) throw ConfigError(path + ": 'axis_response' must be a map");
+    const std::string where = path + ": axis_response";
+    for (const auto& kv : r) {
+      const std::string k = kv.first.as<std::string>();
+      if (k != "omega" && k != "step" && k != "time_constant" && k != "steady_offset" && k != "hover_offset")
+        throw ConfigError(where + ": unknown key '" + k + "'");
+    }
+    c.axis_response.omega = positive(r, "omega", where);
+    c.axis_response.step = positive(r, "step", where);
+    c.axis_response.time_constant = positive(r, "time_constant", where);
+    c.axis_response.steady_offset = r["steady_offset"] ? r["steady_offset"].as<double>() : 0.0;
+    c.axis_response.hover_offset = r["hover_offset"] ? r["hover_offset"].as<double>() : 0.0;
+  }
   c.validate(path);
   c.gravity_direction.normalize();
   return c;
@@ -87,6 +109,15 @@ void saveDeviceCalibration(const DeviceCalibration& c, const std::string& path, 
   os << "step_out_frequency: " << c.step_out_frequency << "   # rad/s\n";
   os << "field_magnitude: " << c.field_magnitude << "     # T\n";
   if (c.max_axis_rate > 0) os << "max_axis_rate: " << c.max_axis_rate << "   # rad/s\n";
+  if (c.axis_response.measured()) {
+    const AxisResponse& r = c.axis_response;
+    os << "axis_response:               # rotamag calibrate axis-response: x_h after a step of x~ at hover\n";
+    os << "  omega: " << r.omega << "          # rad/s\n";
+    os << "  step: " << r.step << "           # rad\n";
+    os << "  time_constant: " << r.time_constant << "  # s, 63 % followed\n";
+    os << "  steady_offset: " << r.steady_offset << "  # rad, left after the step\n";
+    os << "  hover_offset: " << r.hover_offset << "   # rad, x_h from the vertical in hover\n";
+  }
   os << "source: " << (c.source.empty() ? "unknown" : c.source) << "\n";
   std::ofstream f(path);
   if (!f) throw ConfigError(path + ": cannot write calibration file");

@@ -7,8 +7,25 @@
 
 namespace rotamag {
 
+namespace {
+
+PlannerLimits limitsWith(PlannerLimits l, const DeviceGains& g) {
+  l.max_axis_rate = g.max_axis_rate;
+  return l;
+}
+
+PathFollowerConfig followerWith(PathFollowerConfig f, const DeviceGains& g) {
+  f.kp = g.kp;
+  f.ki = g.ki;
+  return f;
+}
+
+}  // namespace
+
 FieldPlanner::Device::Device(const DeviceCalibration& cal, const PlannerConfig& config)
-    : planner(cal, config.limits), follower(config.closed_loop) {}
+    : gains(deviceGains(cal, config.closed_loop, config.limits, config.gains)),
+      planner(cal, limitsWith(config.limits, gains)),
+      follower(followerWith(config.closed_loop, gains)) {}
 
 FieldPlanner::FieldPlanner(const PlannerConfig& config, int64_t now_ns) : config_(config) {
   if (!(config_.rate_hz > 0)) throw ConfigError("planner: rate_hz must be > 0");
@@ -27,6 +44,8 @@ FieldPlanner::FieldPlanner(const PlannerConfig& config, int64_t now_ns) : config
 const PlannerOutput& FieldPlanner::output(const std::string& device_id) const {
   return devices_.at(device_id).planner.output();
 }
+
+const DeviceGains& FieldPlanner::gains(const std::string& device_id) const { return devices_.at(device_id).gains; }
 
 bool FieldPlanner::positionMode(const std::string& device_id) const {
   return devices_.at(device_id).position_mode;

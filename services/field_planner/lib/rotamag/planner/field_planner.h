@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "rotamag/control/path_follower.h"
+#include "rotamag/planner/device_gains.h"
 #include "rotamag/planner/planner_config.h"
 #include "rotamag/planner/velocity_planner.h"
 
@@ -76,12 +77,14 @@ class FieldPlanner {
   bool knows(const std::string& device_id) const { return devices_.count(device_id) != 0; }
   const PlannerOutput& output(const std::string& device_id) const;
   bool positionMode(const std::string& device_id) const;
+  const DeviceGains& gains(const std::string& device_id) const;  // throws std::out_of_range
   const std::string& activeDevice() const { return config_.active_device; }
   const PlannerConfig& config() const { return config_; }
 
  private:
   struct Device {
     Device(const DeviceCalibration& cal, const PlannerConfig& config);
+    DeviceGains gains;            // closed-loop gains and axis rate for this device (device_gains.h)
     VelocityPlanner planner;
     PathFollower follower;
     bool has_pose = false;

@@ -33,11 +33,17 @@ PlannerConfig loadPlannerConfig(const std::string& path) {
   if (cl.IsDefined() && !cl.IsNull()) {
     r.onlyKeys(cl, "closed_loop",
                {"kp", "ki", "max_integral_velocity", "default_speed", "tolerance", "lateral_gain",
-                "correction_time_constant", "localization_timeout", "step_on_pose", "omega_about_localized_axis"});
+                "correction_time_constant", "localization_timeout", "step_on_pose", "omega_about_localized_axis", "gains", "damping"});
     c.step_on_pose = r.boolean(cl, "closed_loop", "step_on_pose", c.step_on_pose);
     c.omega_about_localized_axis =
         r.boolean(cl, "closed_loop", "omega_about_localized_axis", c.omega_about_localized_axis);
+    if (const YAML::Node g = cl["gains"]) {
+      const std::string v = g.IsScalar() ? g.as<std::string>() : "";
+      if (v != "device" && v != "fixed") r.fail(g, "closed_loop.gains", "must be 'device' or 'fixed'");
+      c.gains.from_device = v == "device";
+    }
   }
+  c.gains.damping = r.positive(cl, "closed_loop", "damping", c.gains.damping);
   c.closed_loop.kp = r.positive(cl, "closed_loop", "kp", c.closed_loop.kp);
   c.closed_loop.ki = r.positive(cl, "closed_loop", "ki", c.closed_loop.ki);
   c.closed_loop.max_integral_velocity =

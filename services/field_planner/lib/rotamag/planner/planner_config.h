@@ -4,6 +4,7 @@
 #include <vector>
 #include "rotamag/control/path_follower.h"
 #include "rotamag/config/device_calibration.h"
+#include "rotamag/planner/device_gains.h"
 #include "rotamag/planner/velocity_planner.h"
 
 namespace rotamag {
@@ -13,7 +14,8 @@ struct PlannerConfig {
   std::vector<DeviceCalibration> devices;    // one calibration file per device
   std::string active_device;                 // the device the (single, uniform) field serves
   PlannerLimits limits;
-  PathFollowerConfig closed_loop;            // position goals and paths on localized poses
+  PathFollowerConfig closed_loop;            // position goals and paths on localized poses (kp, ki: ceilings)
+  GainPolicy gains;                          // closed_loop.gains / damping: per-device gains (device_gains.h)
   double localization_timeout = 0.5;         // [s] no pose for this long -> stop commanding motion
   bool omega_about_localized_axis = false;  // closed loop: Omega least-squares about the localized x_h
                                             // (the axis the swimmer has), not the commanded x~ (issue 8)
