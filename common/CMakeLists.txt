@@ -17,6 +17,13 @@ target_include_directories(rotamag_config ${scope} ${CMAKE_CURRENT_SOURCE_DIR}/c
 target_link_libraries(rotamag_config ${scope} rotamag_core yaml-cpp)
 target_compile_definitions(rotamag_config ${scope} ROTAMAG_SOURCE_DIR="${ROTAMAG_SOURCE_DIR}")
 
+# The drive core shared by the coil-current and actuator-motor drives (modes, watchdog, validation frame,
+# events, loop timing, shutdown ramp; the Allocator and Port seams). No DDS, no YAML.
+file(GLOB_RECURSE ROTAMAG_DRIVE_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/drive/rotamag/*.cpp)
+add_library(rotamag_drive_core STATIC ${ROTAMAG_DRIVE_CORE_SOURCES})
+target_include_directories(rotamag_drive_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/drive)
+target_link_libraries(rotamag_drive_core PUBLIC rotamag_core)
+
 # The thin DDS layer.
 file(GLOB_RECURSE ROTAMAG_DDS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dds/rotamag/*.cpp)
 if(ROTAMAG_DDS_SOURCES)

@@ -15,7 +15,7 @@
 
 #include "rotamag/config/coil_config.h"
 #include "rotamag/drive/drive_controller.h"
-#include "rotamag/drive/loop_timing.h"
+#include "rotamag/drive_core/loop_timing.h"
 #include "rotamag/drive/recording_coil_port.h"
 
 namespace {

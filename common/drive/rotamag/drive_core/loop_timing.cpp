@@ -1,4 +1,4 @@
-#include "rotamag/drive/loop_timing.h"
+#include "rotamag/drive_core/loop_timing.h"
 
 #include <sched.h>
 #include <sys/mman.h>
