@@ -5,6 +5,7 @@
 port: sim                 # sim (rotamag/coil/command to the plant simulator) | comedi (DAQ analog output)
 rate_hz: 1000             # loop rate (coil commands per second)
 status_rate_hz: 50        # rotamag/drive/status rate
+state_rate_hz: 200        # rotamag/coil/state rate; published only by a port that measures (comedi.measure)
 start_enabled: true       # false: wait for a DriveControl enable before any setpoint is applied
 
 watchdog_timeout: 0.5     # s   no valid setpoint for this long while running -> ramp to zero and hold
@@ -38,3 +39,13 @@ comedi:                   # used when port: comedi (the seed's Sensoray 626 + th
   voltage_range: [-10.0, 10.0]  # V, used when range is -1
   volts_per_amp: [1.25, 1.25, 1.25]  # V/A command gain of each amplifier (here 10 V = 8 A); calibrate per drive
   offset_volts: [0.0, 0.0, 0.0]      # V output at 0 A (trim of each amplifier's input offset)
+  measure:                # read-back of the amplifiers' current monitors (analog input); off by default.
+    enabled: false        # true: the drive publishes the measured currents on rotamag/coil/state
+    subdevice: -1         # -1: first analog-input subdevice
+    channels: [0, 1, 2]   # AI channel of coil channel x, y, z
+    range: 0              # range index; -1: find the range covering voltage_range
+    voltage_range: [-10.0, 10.0]  # V, used when range is -1
+    aref: ground          # ground | common | diff (how the monitor outputs are wired)
+    amps_per_volt: [0.8, 0.8, 0.8]  # A/V current-monitor gain of each amplifier: calibrate (check the datasheet)
+    offset_volts: [0.0, 0.0, 0.0]   # V monitor output at 0 A
+    settle_ns: 0          # > 0: wait this long after switching the multiplexer (comedi_data_read_delayed)

@@ -1,5 +1,6 @@
-# Coil-current drive: DDS-free library rotamag_drive (logic, config, hardware ports; unit-tested) and the
-# executable rotamag-coil-drive (loop, DDS adapter, SimCoilPort).
+# Coil-current drive: DDS-free library rotamag_drive (the coil allocator and ports on the shared drive core
+# rotamag_drive_core, config; unit-tested) and the executable rotamag-coil-drive (loop, DDS adapter,
+# SimCoilPort).
 file(GLOB ROTAMAG_DRIVE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/rotamag/drive/*.cpp)
 
 # comedilib analog output (the seed's Sensoray 626 path): only when libcomedi is available.
@@ -26,7 +27,7 @@ endif()
 
 add_library(rotamag_drive STATIC ${ROTAMAG_DRIVE_SOURCES})
 target_include_directories(rotamag_drive PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
-target_link_libraries(rotamag_drive PUBLIC rotamag_core rotamag_config yaml-cpp)
+target_link_libraries(rotamag_drive PUBLIC rotamag_drive_core rotamag_core rotamag_config yaml-cpp)
 if(ROTAMAG_COMEDI_TARGET)
   target_link_libraries(rotamag_drive PUBLIC ${ROTAMAG_COMEDI_TARGET})
   target_compile_definitions(rotamag_drive PUBLIC ROTAMAG_HAVE_COMEDI=1)

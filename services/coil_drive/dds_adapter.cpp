@@ -1,6 +1,7 @@
 #include "dds_adapter.h"
 
 #include <algorithm>
+#include <limits>
 
 #include "rotamag/dds/msg_convert.h"
 
@@ -10,7 +11,7 @@ SimCoilPort::SimCoilPort(dds::Writer<msg::CoilCommand>& writer) : writer_(writer
   sample_.header().frame_id("coils");
 }
 
-void SimCoilPort::write(const Vec3& currents, const Vec3& rates, bool enabled) {
+void SimCoilPort::writeCurrents(const Vec3& currents, const Vec3& rates, bool enabled) {
   sample_.header().stamp_ns(dds::nowNs());
   for (int c = 0; c < 3; ++c) {
     sample_.current()[c] = currents[c];
@@ -22,7 +23,7 @@ void SimCoilPort::write(const Vec3& currents, const Vec3& rates, bool enabled) {
   writer_.write(sample_);
 }
 
-void SimCoilPort::zero() { write(Vec3::Zero(), Vec3::Zero(), false); }
+void SimCoilPort::zero() { writeCurrents(Vec3::Zero(), Vec3::Zero(), false); }
 
 FieldSetpoint fromMsg(const msg::RotatingFieldSetpoint& m) {
   FieldSetpoint sp;
@@ -49,6 +50,18 @@ void toMsg(const DriveStatusData& s, msg::DriveStatus& out) {
   for (int c = 0; c < 3; ++c) out.current()[c] = s.currents[c];
   out.rejected_setpoints(s.rejected_setpoints);
   out.last_error(s.last_error.substr(0, 128));  // string<128>
+}
+
+void toCoilState(const DriveStatusData& s, const Mat3& field_per_amp, msg::CoilState& out) {
+  out.header().stamp_ns(dds::nowNs());
+  out.header().frame_id("coils");
+  out.sim_time(0.0);
+  for (int c = 0; c < 3; ++c) {
+    out.current()[c] = s.measured_currents[c];
+    out.voltage()[c] = std::numeric_limits<double>::quiet_NaN();
+  }
+  dds::toMsg(Vec3(field_per_amp * s.measured_currents), out.field_at_center());
+  out.fault_flags(0);
 }
 
 DriveInbox::DriveInbox() { pending_.reserve(kCapacity); }

@@ -17,11 +17,12 @@
 namespace rotamag::drive {
 
 // Publishes every command on rotamag/coil/command (role stream) for the plant simulator (or any amplifier
-// bridge). zero() publishes exact zeros with enabled = false.
+// bridge). zero() publishes exact zeros with enabled = false. It does not measure: the plant simulator
+// publishes rotamag/coil/state itself.
 class SimCoilPort : public CoilPort {
  public:
   explicit SimCoilPort(dds::Writer<msg::CoilCommand>& writer);
-  void write(const Vec3& currents, const Vec3& rates, bool enabled) override;
+  void writeCurrents(const Vec3& currents, const Vec3& rates, bool enabled) override;
   void zero() override;
   std::string name() const override { return std::string("sim:") + dds::topic::kCoilCommand; }
   // Provenance of the setpoint in force, copied into every command (end-to-end latency, docs/performance.md).
@@ -35,6 +36,9 @@ class SimCoilPort : public CoilPort {
 
 FieldSetpoint fromMsg(const msg::RotatingFieldSetpoint& m);
 void toMsg(const DriveStatusData& s, msg::DriveStatus& out);
+// rotamag/coil/state from a measuring port: the measured currents, the field K i they make at the centre (coil
+// model), sim_time 0 (real hardware), voltage NaN (not measured), fault_flags 0.
+void toCoilState(const DriveStatusData& s, const Mat3& field_per_amp, msg::CoilState& out);
 
 // Setpoints and controls in arrival order, from the DDS threads to the loop thread.
 class DriveInbox {

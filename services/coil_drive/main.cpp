@@ -13,7 +13,7 @@
 #include "rotamag/dds/sim_clock.h"
 #include "rotamag/drive/drive_config.h"
 #include "rotamag/drive/drive_controller.h"
-#include "rotamag/drive/loop_timing.h"
+#include "rotamag/drive_core/loop_timing.h"
 #ifdef ROTAMAG_HAVE_COMEDI
 #include "rotamag/drive/comedi_coil_port.h"
 #endif
@@ -32,6 +32,7 @@ using rotamag::loadCoilConfig;
 constexpr double kShutdownGrace = 1.0;       // [s] hard stop of the loop after a shutdown request
 constexpr double kRejectReportPeriod = 0.2;  // [s] at most this often a rejection goes to health as an error
 constexpr double kStatsLogPeriod = 10.0;     // [s]
+const std::string kMeasuredStateCounter = "measured_coil_state";
 
 std::unique_ptr<CoilPort> makePort(const DriveConfig& cfg, const CoilConfig& coils,
                                    rdds::Writer<msg::CoilCommand>* command_writer) {
@@ -91,6 +92,14 @@ int run(int argc, char** argv) {
   }
   DriveController drive(cfg, allocator, *port);
   auto* sim_port = dynamic_cast<SimCoilPort*>(port.get());  // carries setpoint provenance into commands
+  // A port that reads its currents back (real hardware) publishes them as the amplifiers' state; a port that
+  // does not (the sim port: the plant publishes its own) leaves rotamag/coil/state to others.
+  std::unique_ptr<rdds::Writer<msg::CoilState>> state_writer;
+  if (drive.measures()) {
+    state_writer = node.makeWriter<msg::CoilStatePubSubType>(rdds::topic::kCoilState, "stream");
+    spdlog::info("[coil_drive] port {} measures the coil currents: publishing {} at {} Hz", port->name(),
+                 rdds::topic::kCoilState, cfg.state_rate_hz);
+  }
 
   DriveInbox inbox;
   auto setpoint_reader = node.makeReader<msg::RotatingFieldSetpointPubSubType>(
@@ -127,6 +136,8 @@ int run(int argc, char** argv) {
   clock.join();  // lock-step: from here the plant waits for every tick of this loop
   PeriodicLoop loop(cfg.rate_hz, &clock.get());
   const int status_every = std::max(1, static_cast<int>(std::lround(cfg.rate_hz / cfg.status_rate_hz)));
+  const int state_every = std::max(1, static_cast<int>(std::lround(cfg.rate_hz / cfg.state_rate_hz)));
+  msg::CoilState state_msg;
   std::vector<DriveInbox::Item> items;
   std::vector<DriveEvent> events;
   items.reserve(256);
@@ -202,6 +213,10 @@ int run(int argc, char** argv) {
               drive.mode() == DriveMode::kDisabled)
             node.setState(rdds::HealthState::kOk);
           break;
+        case DriveEvent::Kind::kMeasurement:
+          node.count("measure_errors");
+          node.reportError(e.message);
+          break;
         case DriveEvent::Kind::kPortError:
         case DriveEvent::Kind::kFault:
           node.count("faults");
@@ -214,6 +229,11 @@ int run(int argc, char** argv) {
     if (loop.ticks() % status_every == 0 || drive.shutdownComplete()) {
       toMsg(drive.status(), status_msg);
       status_writer->write(status_msg);
+    }
+    if (state_writer && loop.ticks() % state_every == 0 && drive.status().currents_measured) {
+      toCoilState(drive.status(), allocator.fieldPerAmp(), state_msg);
+      state_writer->write(state_msg);
+      node.count(kMeasuredStateCounter);  // on health: this drive's coil/state is measured, not modelled
     }
     if (loop.overruns() != reported_overruns) {
       node.count("overruns", loop.overruns() - reported_overruns);
@@ -244,6 +264,7 @@ int run(int argc, char** argv) {
   control_reader.reset();
   port.reset();
   command_writer.reset();
+  state_writer.reset();
   status_writer.reset();
   return 0;
 }

@@ -41,6 +41,14 @@ RotatingFieldLimits DriveConfig::synthesisLimits() const {
   return l;
 }
 
+DriveCoreConfig DriveConfig::coreConfig() const {
+  DriveCoreConfig c;
+  c.watchdog_timeout = watchdog_timeout;
+  c.shutdown_ramp_time = shutdown_ramp_time;
+  c.start_enabled = start_enabled;
+  return c;
+}
+
 SetpointLimits DriveConfig::setpointLimits() const { return {max_omega, max_field}; }
 
 void validate(const DriveConfig& c, const std::string& src) {
@@ -49,6 +57,8 @@ void validate(const DriveConfig& c, const std::string& src) {
         "must be in [10, 20000] Hz (got " + num(c.rate_hz) + ")");
   check(std::isfinite(c.status_rate_hz) && c.status_rate_hz > 0 && c.status_rate_hz <= c.rate_hz, src,
         "status_rate_hz", "must be in (0, rate_hz] (got " + num(c.status_rate_hz) + ")");
+  check(std::isfinite(c.state_rate_hz) && c.state_rate_hz > 0 && c.state_rate_hz <= c.rate_hz, src,
+        "state_rate_hz", "must be in (0, rate_hz] (got " + num(c.state_rate_hz) + ")");
   check(std::isfinite(c.watchdog_timeout) && c.watchdog_timeout > 2.0 / c.rate_hz && c.watchdog_timeout <= 60, src,
         "watchdog_timeout", "must be in (2 loop periods, 60] s (got " + num(c.watchdog_timeout) + ")");
   auto positive = [&](double v, const char* key) {
@@ -87,6 +97,24 @@ void validate(const DriveConfig& c, const std::string& src) {
     check(std::isfinite(m.offset_volts[i]) && std::abs(m.offset_volts[i]) <= 1.0, src, "comedi.offset_volts" + idx,
           "must be within +-1 V (an offset trim, got " + num(m.offset_volts[i]) + ")");
   }
+  const ComediMeasureConfig& a = m.measure;
+  check(a.subdevice >= -1, src, "comedi.measure.subdevice", "must be -1 (auto) or >= 0");
+  check(a.range >= -1, src, "comedi.measure.range", "must be -1 (find by voltage_range) or a range index >= 0");
+  check(a.voltage_range[0] < a.voltage_range[1], src, "comedi.measure.voltage_range",
+        "must be [min, max] with min < max");
+  check(a.aref == "ground" || a.aref == "common" || a.aref == "diff", src, "comedi.measure.aref",
+        "must be ground, common or diff (got '" + a.aref + "')");
+  check(a.settle_ns >= 0 && a.settle_ns <= 100000, src, "comedi.measure.settle_ns", "must be in [0, 100000] ns");
+  for (int i = 0; i < 3; ++i) {
+    const std::string idx = "[" + std::to_string(i) + "]";
+    check(a.channels[i] >= 0, src, "comedi.measure.channels" + idx, "must be >= 0");
+    for (int j = 0; j < i; ++j)
+      check(a.channels[i] != a.channels[j], src, "comedi.measure.channels", "must be three different channels");
+    check(a.amps_per_volt[i] != 0 && std::isfinite(a.amps_per_volt[i]), src, "comedi.measure.amps_per_volt" + idx,
+          "must be finite and non-zero");
+    check(std::isfinite(a.offset_volts[i]) && std::abs(a.offset_volts[i]) <= 1.0, src,
+          "comedi.measure.offset_volts" + idx, "must be within +-1 V (got " + num(a.offset_volts[i]) + ")");
+  }
 }
 
 DriveConfig loadDriveConfig(const std::string& path) {
@@ -99,12 +127,13 @@ DriveConfig loadDriveConfig(const std::string& path) {
   const Reader r(path);
   if (!root.IsMap()) r.fail(root, "(top level)", "must be a map of keys");
   r.onlyKeys(root, "",
-             {"port", "rate_hz", "status_rate_hz", "watchdog_timeout", "ramp_down_rate", "shutdown_ramp_time",
+             {"port", "rate_hz", "status_rate_hz", "state_rate_hz", "watchdog_timeout", "ramp_down_rate", "shutdown_ramp_time",
               "max_axis_rate", "max_omega_accel", "max_magnitude_rate", "max_phase_rate", "max_omega", "max_field",
               "allocation_margin", "start_enabled", "axis_hold", "comedi"});
   c.port = r.string(root, "", "port", c.port);
   c.rate_hz = r.number(root, "", "rate_hz", c.rate_hz);
   c.status_rate_hz = r.number(root, "", "status_rate_hz", c.status_rate_hz);
+  c.state_rate_hz = r.number(root, "", "state_rate_hz", c.state_rate_hz);
   c.watchdog_timeout = r.number(root, "", "watchdog_timeout", c.watchdog_timeout);
   c.ramp_down_rate = r.number(root, "", "ramp_down_rate", c.ramp_down_rate);
   c.shutdown_ramp_time = r.number(root, "", "shutdown_ramp_time", c.shutdown_ramp_time);
@@ -125,7 +154,8 @@ DriveConfig loadDriveConfig(const std::string& path) {
   }
   const YAML::Node cm = root["comedi"];
   if (cm.IsDefined() && !cm.IsNull()) {
-    r.onlyKeys(cm, "comedi", {"device", "subdevice", "channels", "range", "voltage_range", "volts_per_amp", "offset_volts"});
+    r.onlyKeys(cm, "comedi",
+               {"device", "subdevice", "channels", "range", "voltage_range", "volts_per_amp", "offset_volts", "measure"});
     c.comedi.device = r.string(cm, "comedi", "device", c.comedi.device);
     c.comedi.subdevice = r.integer(cm, "comedi", "subdevice", c.comedi.subdevice);
     c.comedi.channels = r.list(cm, "comedi", "channels", c.comedi.channels);
@@ -133,6 +163,22 @@ DriveConfig loadDriveConfig(const std::string& path) {
     c.comedi.voltage_range = r.list(cm, "comedi", "voltage_range", c.comedi.voltage_range);
     c.comedi.volts_per_amp = r.list(cm, "comedi", "volts_per_amp", c.comedi.volts_per_amp);
     c.comedi.offset_volts = r.list(cm, "comedi", "offset_volts", c.comedi.offset_volts);
+    const YAML::Node me = cm["measure"];
+    if (me.IsDefined() && !me.IsNull()) {
+      const char* k = "comedi.measure";
+      r.onlyKeys(me, k, {"enabled", "subdevice", "channels", "range", "voltage_range", "aref", "amps_per_volt",
+                         "offset_volts", "settle_ns"});
+      ComediMeasureConfig& a = c.comedi.measure;
+      a.enabled = r.boolean(me, k, "enabled", a.enabled);
+      a.subdevice = r.integer(me, k, "subdevice", a.subdevice);
+      a.channels = r.list(me, k, "channels", a.channels);
+      a.range = r.integer(me, k, "range", a.range);
+      a.voltage_range = r.list(me, k, "voltage_range", a.voltage_range);
+      a.aref = r.string(me, k, "aref", a.aref);
+      a.amps_per_volt = r.list(me, k, "amps_per_volt", a.amps_per_volt);
+      a.offset_volts = r.list(me, k, "offset_volts", a.offset_volts);
+      a.settle_ns = r.integer(me, k, "settle_ns", a.settle_ns);
+    }
   }
   validate(c, path);
   return c;

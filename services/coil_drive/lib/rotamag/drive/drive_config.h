@@ -5,8 +5,23 @@
 #include <string>
 #include "rotamag/control/rotating_field.h"
 #include "rotamag/drive/setpoint.h"
+#include "rotamag/drive_core/drive_core.h"
 
 namespace rotamag::drive {
+
+// comedilib analog input of the amplifiers' current monitors (optional, off by default): the drive then
+// publishes the measured currents on rotamag/coil/state. current = amps_per_volt * (V - offset_volts).
+struct ComediMeasureConfig {
+  bool enabled = false;
+  int subdevice = -1;                          // -1: the first analog-input subdevice
+  std::array<int, 3> channels{0, 1, 2};        // AI channel of coil channel x, y, z
+  int range = 0;                               // range index; -1: comedi_find_range over voltage_range
+  std::array<double, 2> voltage_range{-10.0, 10.0};  // [V] wanted input range (used when range = -1)
+  std::string aref = "ground";                 // ground | common | diff (how the monitor outputs are wired)
+  std::array<double, 3> amps_per_volt{0.8, 0.8, 0.8};  // [A/V] current-monitor gain: calibrate per amplifier
+  std::array<double, 3> offset_volts{0.0, 0.0, 0.0};   // [V] monitor output at 0 A
+  int settle_ns = 0;                           // > 0: comedi_data_read_delayed (multiplexer settling) [ns]
+};
 
 // comedilib analog output (the seed drove its three S16A8 amplifiers from a Sensoray 626, seed ch.2 sec.4.1).
 struct ComediPortConfig {
@@ -17,12 +32,14 @@ struct ComediPortConfig {
   std::array<double, 2> voltage_range{-10.0, 10.0};  // [V] wanted output range (used when range = -1)
   std::array<double, 3> volts_per_amp{1.25, 1.25, 1.25};  // [V/A] amplifier command gain (S16A8: 10 V = 8 A)
   std::array<double, 3> offset_volts{0.0, 0.0, 0.0};       // [V] output at 0 A (amplifier offset trim)
+  ComediMeasureConfig measure;                 // read-back of the currents (optional)
 };
 
 struct DriveConfig {
   std::string port = "sim";          // sim | comedi
   double rate_hz = 1000;             // loop rate
   double status_rate_hz = 50;        // rotamag/drive/status rate
+  double state_rate_hz = 200;        // rotamag/coil/state rate, published only when the port measures
   double watchdog_timeout = 0.5;     // [s] no valid setpoint for this long -> ramp to zero
   double ramp_down_rate = 0.05;      // [T/s] watchdog / disable ramp
   double shutdown_ramp_time = 0.2;   // [s] SIGINT/SIGTERM: ramp to zero within this time
@@ -39,6 +56,7 @@ struct DriveConfig {
   bool start_enabled = true;         // false: the drive waits for DriveControl enable
   ComediPortConfig comedi;
 
+  DriveCoreConfig coreConfig() const;
   RotatingFieldLimits synthesisLimits() const;
   SetpointLimits setpointLimits() const;
 };

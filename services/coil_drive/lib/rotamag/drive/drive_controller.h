@@ -1,32 +1,26 @@
 #pragma once
-// The coil-current drive's logic, DDS-free: validated setpoints -> phase-continuous rotating field
-// (RotatingFieldSynthesizer) -> field-to-current allocation under current and voltage limits (FieldAllocator,
-// seed ch.2 sec.4.1) -> per-channel current commands and rates to a CoilPort, with the heartbeat watchdog,
-// enable/disable, fault handling and the shutdown ramp. One tick per loop period, single-threaded.
+// The coil-current drive, DDS-free: the shared drive core (rotamag/drive_core/drive_core.h: modes, watchdog,
+// setpoint validation frame, events, shutdown ramp, hard per-output limits, port read-back) with the coil
+// allocator (coil_allocator.h: validated setpoints -> phase-continuous rotating field -> field-to-current
+// allocation under current and voltage limits, seed ch.2 sec.4.1) and a CoilPort. One tick per loop period,
+// single-threaded.
 //
-// State machine (DriveStatus.mode in idl/coil.idl):
-//   idle (1)      enabled, zero output requested (no setpoint yet, or setpoint.enable = false); ramps to zero
-//   running (2)   following the last valid enabled setpoint
-//   watchdog (3)  no valid setpoint for watchdog_timeout while running: ramps to zero and holds; the next
-//                 valid setpoint resumes running
-//   disabled (0)  DriveControl enable = false (or start_enabled = false): ramps to zero, then writes exact
-//                 zeros with the output disabled every tick; setpoints are checked but not applied
-//   fault (4)     the port failed or a non-finite current appeared: zeros, latched until DriveControl enable
+// State machine (DriveStatus.mode in idl/coil.idl): see drive_core.h. In coil terms: disabled writes exact
+// zeros with the output disabled every tick (CoilPort::zero()); fault is a port error or a non-finite current.
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "rotamag/config/coil_config.h"
 #include "rotamag/control/field_allocation.h"
 #include "rotamag/control/rotating_field.h"
-#include "rotamag/config/coil_config.h"
+#include "rotamag/drive/coil_allocator.h"
 #include "rotamag/drive/coil_port.h"
 #include "rotamag/drive/drive_config.h"
 #include "rotamag/drive/setpoint.h"
+#include "rotamag/drive_core/drive_core.h"
 
 namespace rotamag::drive {
-
-enum class DriveMode : uint8_t { kDisabled = 0, kIdle = 1, kRunning = 2, kWatchdog = 3, kFault = 4 };
-const char* modeName(DriveMode m);
 
 struct DriveStatusData {
   DriveMode mode = DriveMode::kIdle;
@@ -40,6 +34,10 @@ struct DriveStatusData {
   Vec3 currents = Vec3::Zero();     // last commanded [A]
   Vec3 current_rates = Vec3::Zero();  // last commanded [A/s]
   bool output_enabled = false;      // last `enabled` given to the port
+  bool currents_measured = false;   // the port measures and measured_currents holds its last valid reading
+  Vec3 measured_currents = Vec3::Zero();  // [A] from the port (when currents_measured)
+  uint32_t measured_out_of_range = 0;     // bit c: channel c read at the end of its input range
+  double measured_at = 0;           // drive time [s] of that reading
   uint64_t ticks = 0;
   uint64_t accepted_setpoints = 0;
   uint64_t rejected_setpoints = 0;
@@ -47,20 +45,8 @@ struct DriveStatusData {
   uint64_t feasibility_caps = 0;    // ticks where the present axis/Omega capped |B| below the target grant
   uint64_t hard_clamps = 0;         // ticks where the final per-channel clamp acted (should stay 0)
   uint64_t port_errors = 0;
+  uint64_t read_errors = 0;
   std::string last_error;
-};
-
-struct DriveEvent {
-  enum class Kind { kRejected, kLimitChanged, kHardClamp, kWatchdog, kModeChanged, kPortError, kFault };
-  Kind kind;
-  bool error;           // true: report on health as an error; false: informational
-  std::string message;
-};
-
-struct SetpointResult {
-  bool accepted = false;  // valid
-  bool applied = false;   // became the target (false when disabled, faulted or shutting down)
-  std::string reason;     // why not accepted / not applied
 };
 
 // The allocator of a coil system under the drive's allocation margin.
@@ -75,51 +61,34 @@ class DriveController {
   SetpointResult applySetpoint(const FieldSetpoint& sp, double now);
   // DriveControl: enable = false ramps to zero and disables; enable = true re-arms (clears a fault) to idle.
   void applyControl(bool enable, const std::string& reason, double now);
-  // One loop period: watchdog, synthesis, allocation, clamp, port write. Exactly one port call per tick.
+  // One loop period: watchdog, synthesis, allocation, clamp, port write, port read. One write per tick.
   void tick(double now);
 
   // SIGINT/SIGTERM: ramps to zero within config.shutdown_ramp_time, then zeros and disables.
   void requestShutdown();
-  bool shutdownRequested() const { return shutdown_; }
-  bool shutdownComplete() const { return shutdown_ && zero_written_; }
+  bool shutdownRequested() const { return core_.shutdownRequested(); }
+  bool shutdownComplete() const { return core_.shutdownComplete(); }
 
-  DriveMode mode() const { return status_.mode; }
+  DriveMode mode() const { return core_.mode(); }
   const DriveStatusData& status() const { return status_; }
-  const RotatingFieldSynthesizer& synthesizer() const { return synth_; }
+  bool measures() const { return core_.measures(); }  // the port reads its currents back
+  const RotatingFieldSynthesizer& synthesizer() const { return coil_.synthesizer(); }
   const DriveConfig& config() const { return config_; }
-  const FieldAllocator& allocator() const { return allocator_; }
-  const Mat3& ampPerField() const { return amp_per_field_; }
+  const FieldAllocator& allocator() const { return coil_.allocator(); }
+  const Mat3& ampPerField() const { return coil_.ampPerField(); }
+  const DriveCore<FieldSetpoint>& core() const { return core_; }
 
   // Events since the last call (rejections, limit changes, watchdog, faults ...), oldest first.
-  void takeEvents(std::vector<DriveEvent>& out);
-  uint64_t droppedEvents() const { return dropped_events_; }
+  void takeEvents(std::vector<DriveEvent>& out) { core_.takeEvents(out); }
+  uint64_t droppedEvents() const { return core_.droppedEvents(); }
 
  private:
-  void setMode(DriveMode m, const std::string& why);
-  void event(DriveEvent::Kind kind, bool error, std::string message);
-  void fault(const std::string& why);
-  void writeZero();
   void updateStatus();
 
   DriveConfig config_;
-  const FieldAllocator& allocator_;
-  CoilPort& port_;
-  Mat3 amp_per_field_;           // K^-1
-  SetpointLimits setpoint_limits_;
-  RotatingFieldSynthesizer synth_;
-
-  bool operator_enabled_ = true;
-  bool shutdown_ = false;
-  bool zero_written_ = false;    // the last port call was zero() (exact zeros, output disabled)
-  bool have_tick_ = false;
-  double last_tick_ = 0;
-  bool last_tick_clamped_ = false;
-  bool have_setpoint_ = false;
-  double last_valid_setpoint_ = 0;
-
+  CoilAllocator coil_;
+  DriveCore<FieldSetpoint> core_;
   DriveStatusData status_;
-  std::vector<DriveEvent> events_;
-  uint64_t dropped_events_ = 0;
 };
 
 }  // namespace rotamag::drive

@@ -1,5 +1,6 @@
 #include "rotamag/drive/recording_coil_port.h"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace rotamag::drive {
@@ -21,7 +22,7 @@ void RecordingCoilPort::record(const Sample& s) {
   }
 }
 
-void RecordingCoilPort::write(const Vec3& currents, const Vec3& rates, bool enabled) {
+void RecordingCoilPort::writeCurrents(const Vec3& currents, const Vec3& rates, bool enabled) {
   record({currents, rates, enabled, false});
   ++writes_;
 }
@@ -29,6 +30,18 @@ void RecordingCoilPort::write(const Vec3& currents, const Vec3& rates, bool enab
 void RecordingCoilPort::zero() {
   record({Vec3::Zero(), Vec3::Zero(), false, true});
   ++zeros_;
+}
+
+bool RecordingCoilPort::readCurrents(Vec3& currents, uint32_t& out_of_range) {
+  if (!measuring_) return false;
+  if (fail_next_read_ > 0) {
+    --fail_next_read_;
+    throw std::runtime_error("recording port: injected read error");
+  }
+  ++reads_;
+  for (int c = 0; c < 3; ++c) currents[c] = std::isnan(measured_[c]) ? last_.currents[c] : measured_[c];
+  out_of_range = measured_out_of_range_;
+  return true;
 }
 
 }  // namespace rotamag::drive

@@ -19,9 +19,22 @@ class RecordingCoilPort : public CoilPort {
 
   explicit RecordingCoilPort(std::size_t history_capacity = 0);
 
-  void write(const Vec3& currents, const Vec3& rates, bool enabled) override;
+  void writeCurrents(const Vec3& currents, const Vec3& rates, bool enabled) override;
   void zero() override;
   std::string name() const override { return "recording"; }
+  // Measurement playback (tests): once set, the port measures and every read returns these currents (NaN in
+  // `currents` = echo the last command), with `out_of_range` as given. Call it before the drive is built: the
+  // drive asks canMeasure() once.
+  void playMeasurement(const Vec3& currents, uint32_t out_of_range = 0) {
+    measuring_ = true;
+    measured_ = currents;
+    measured_out_of_range_ = out_of_range;
+  }
+  bool canMeasure() const override { return measuring_; }
+  bool readCurrents(Vec3& currents, uint32_t& out_of_range) override;
+  uint64_t reads() const { return reads_; }
+  // Makes the next `n` reads throw std::runtime_error.
+  void failNextRead(int n) { fail_next_read_ = n; }
 
   const Sample& last() const { return last_; }
   const std::vector<Sample>& history() const { return history_; }
@@ -43,6 +56,11 @@ class RecordingCoilPort : public CoilPort {
   uint64_t zeros_ = 0;
   uint64_t dropped_ = 0;
   int fail_next_ = 0;
+  bool measuring_ = false;
+  Vec3 measured_ = Vec3::Zero();
+  uint32_t measured_out_of_range_ = 0;
+  uint64_t reads_ = 0;
+  int fail_next_read_ = 0;
 };
 
 }  // namespace rotamag::drive
