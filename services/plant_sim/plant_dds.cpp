@@ -190,7 +190,7 @@ void PlantDdsService::publishTruth() {
     const DeviceSnapshot d = sim_.device(k);
     truth_msg_.header().stamp_ns(stamp);
     truth_msg_.sim_time(t);
-    truth_msg_.device_id(model_.device(k).device_id);
+    truth_msg_.device_id(model_.device(k).deviceId());
     toMsg(d.position, truth_msg_.position());
     truth_msg_.orientation().w(d.orientation.w());
     truth_msg_.orientation().x(d.orientation.x());

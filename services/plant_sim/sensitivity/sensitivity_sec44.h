@@ -139,7 +139,7 @@ inline OpenLoopRun runOpenLoop(plant::PlantConfig cfg, const Vec3& axis_in, doub
     cfg.devices[0].initial_axis = Eigen::AngleAxisd(initial_tilt, side.normalized()) * axis;
   }
   const plant::PlantModel model(cfg);
-  const plant::DeviceModel& d = model.device(0);
+  const device::HelicalSwimmerModel& d = model.swimmer(0);
   plant::PlantSimulator sim(model);
   const Mat3 amp_per_tesla = model.coils().fieldPerAmpMatrix(Vec3::Zero()).inverse();
 
@@ -208,7 +208,7 @@ struct PlannerNumbers {
 };
 
 inline PlannerNumbers plannerNumbers(const plant::PlantConfig& cfg, double field_magnitude) {
-  const plant::DeviceModel d = plant::DeviceModel::make(cfg.devices[0].spec, cfg.fluid, cfg.gravity);
+  const device::HelicalSwimmerModel d = device::HelicalSwimmerModel::make(cfg.devices[0].spec, cfg.fluid, cfg.gravity);
   PlannerNumbers n;
   n.mobility = d.helicalMobility();
   n.weight = d.net_weight.norm();

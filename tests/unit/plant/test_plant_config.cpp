@@ -13,7 +13,7 @@
 
 #include "plant_test_util.h"
 #include "rotamag/config/device_file.h"
-#include "rotamag/plant/device_model.h"
+#include "rotamag/device/helical_swimmer.h"
 #include "rotamag/vision/device_geometry.h"
 
 namespace rotamag::plant {
@@ -140,7 +140,7 @@ TEST(PlantDeviceFile, EveryShippedFileLoadsForThePlantAndTheLocalizationWithTheS
     EXPECT_EQ(g.filament_radius, s.filament_radius);
     EXPECT_EQ(g.head_radius, s.head_radius);
     EXPECT_EQ(g.head_offset, s.head_offset);
-    EXPECT_NO_THROW(DeviceModel::make(s, FluidConfig{}, Vec3(0, 0, -kStandardGravity)));
+    EXPECT_NO_THROW(device::HelicalSwimmerModel::make(s, FluidConfig{}, Vec3(0, 0, -kStandardGravity)));
   }
 }
 
@@ -195,9 +195,9 @@ TEST(PlantDeviceFile, UnsupportedTypeIsAClearError) {
 TEST(PlantConfig, MeasuredModelOverridesA11A22B11AndKeepsTheRest) {
   PlantConfig cfg = testing::seedPlant();
   DeviceSpec spec = cfg.devices[0].spec;
-  const DeviceModel rft = DeviceModel::make(spec, cfg.fluid, cfg.gravity);
+  const device::HelicalSwimmerModel rft = device::HelicalSwimmerModel::make(spec, cfg.fluid, cfg.gravity);
   spec.resistance_model = ResistanceModel::kMeasured;
-  const DeviceModel meas = DeviceModel::make(spec, cfg.fluid, cfg.gravity);
+  const device::HelicalSwimmerModel meas = device::HelicalSwimmerModel::make(spec, cfg.fluid, cfg.gravity);
   EXPECT_DOUBLE_EQ(meas.resistance.A(0, 0), 0.42);
   EXPECT_DOUBLE_EQ(meas.resistance.A(1, 1), 4.4);
   EXPECT_DOUBLE_EQ(meas.resistance.A(2, 2), 4.4);
@@ -215,7 +215,7 @@ TEST(PlantConfig, MeasuredModelOverridesA11A22B11AndKeepsTheRest) {
   // Measured entries scale with viscosity (sec.4.4).
   FluidConfig thin = cfg.fluid;
   thin.viscosity = 1.25;
-  EXPECT_NEAR(DeviceModel::make(spec, thin, cfg.gravity).resistance.A(0, 0), 0.21, 1e-12);
+  EXPECT_NEAR(device::HelicalSwimmerModel::make(spec, thin, cfg.gravity).resistance.A(0, 0), 0.21, 1e-12);
 }
 
 TEST(PlantConfig, MeasuredModelThatIsNotPositiveDefiniteIsRejected) {
@@ -223,9 +223,9 @@ TEST(PlantConfig, MeasuredModelThatIsNotPositiveDefiniteIsRejected) {
   DeviceSpec spec = cfg.devices[0].spec;
   spec.resistance_model = ResistanceModel::kMeasured;
   // b11^2 > a11 c11 makes the axial 2x2 block of eq 1 indefinite: a swimmer that gains energy.
-  const DeviceModel rft = DeviceModel::make(cfg.devices[0].spec, cfg.fluid, cfg.gravity);
+  const device::HelicalSwimmerModel rft = device::HelicalSwimmerModel::make(cfg.devices[0].spec, cfg.fluid, cfg.gravity);
   spec.measured.b11 = -2.0 * std::sqrt(spec.measured.a11 * rft.resistance.C(0, 0));
-  EXPECT_THROW(DeviceModel::make(spec, cfg.fluid, cfg.gravity), ConfigError);
+  EXPECT_THROW(device::HelicalSwimmerModel::make(spec, cfg.fluid, cfg.gravity), ConfigError);
 }
 
 }  // namespace

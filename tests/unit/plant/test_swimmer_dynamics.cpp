@@ -26,7 +26,7 @@ Vec3 freeSinkingVelocityHelix(const ResistanceMatrices& r, const Vec3& f_h) {
 
 void checkSinking(const Vec3& axis) {
   const PlantModel model(seedPlant(axis));
-  const DeviceModel& d = model.device(0);
+  const device::HelicalSwimmerModel& d = model.swimmer(0);
   PlantSimulator sim(model);  // zero currents: no field at all
   const Vec3 p0 = sim.device(0).position;
   Vec3 integral = Vec3::Zero();
@@ -80,7 +80,7 @@ SpinResult spinAboutZ(const PlantModel& model, double b0, double omega, double s
   while (sim.time() < settle - 1e-9) stepWithField(sim, a, field);
   SpinResult r;
   auto dipoleAngle = [&](const DeviceSnapshot& s) {
-    const Vec3 m = s.orientation * model.device(0).dipole;
+    const Vec3 m = s.orientation * model.swimmer(0).dipole;
     return std::atan2(m.y(), m.x());
   };
   DeviceSnapshot s = sim.device(0);
@@ -110,7 +110,7 @@ SpinResult spinAboutZ(const PlantModel& model, double b0, double omega, double s
 // field periods (the slightly tilted helix wobbles at Omega).
 TEST(SwimmerDynamics, RotatingFieldBelowStepOutGivesSynchronousSpinAndEq54Velocity) {
   const PlantModel model(seedPlant(Vec3::UnitZ()));
-  const DeviceModel& d = model.device(0);
+  const device::HelicalSwimmerModel& d = model.swimmer(0);
   const double b0 = 5e-3, omega = 20.0;
   ASSERT_LT(omega, 0.5 * d.stepOutRate(b0));
   const double period = 2 * kPi / omega;
@@ -164,12 +164,12 @@ TEST(SwimmerDynamics, StaticFieldAlignsTheDipole) {
   const PlantModel model(cfg);
   PlantSimulator sim(model);
   const Vec3 b = 5e-3 * Vec3(1, 1, 1).normalized();
-  const Vec3 m0 = sim.device(0).orientation * model.device(0).dipole;
+  const Vec3 m0 = sim.device(0).orientation * model.swimmer(0).dipole;
   ASSERT_GT(std::acos(m0.normalized().dot(b.normalized())), 0.5);  // starts well off the field
   sim.setCommand(ampPerTesla(model) * b, Vec3::Zero(), true);
   for (int k = 0; k < 3000; ++k) sim.step();
   const DeviceSnapshot s = sim.device(0);
-  const Vec3 m = s.orientation * model.device(0).dipole;
+  const Vec3 m = s.orientation * model.swimmer(0).dipole;
   const double angle = std::acos(std::min(1.0, m.normalized().dot(s.outputs.field.normalized())));
   std::cout << "final dipole-field angle " << angle * 180 / kPi << " deg\n";
   EXPECT_LT(angle * 180.0 / kPi, 0.1);
@@ -179,7 +179,7 @@ TEST(SwimmerDynamics, StaticFieldAlignsTheDipole) {
 // The outputs obey eq 40 with the loads the plant applied: v_h = A^-1 (f_h - B omega_h), f = F_mag + weight.
 TEST(SwimmerDynamics, GroundTruthSatisfiesEq40WithTheAppliedLoads) {
   const PlantModel model(seedPlant(Vec3(1, 0, 1)));
-  const DeviceModel& d = model.device(0);
+  const device::HelicalSwimmerModel& d = model.swimmer(0);
   PlantSimulator sim(model);
   const Mat3 a = ampPerTesla(model);
   const auto field = rotatingAboutZ(4e-3, 15.0);
@@ -192,11 +192,11 @@ TEST(SwimmerDynamics, GroundTruthSatisfiesEq40WithTheAppliedLoads) {
   EXPECT_LT((R * v_h - s.outputs.velocity).norm(), 1e-9 * s.outputs.velocity.norm());
   // Torque balance about O_h (second row of eq 35): B^T v + C omega = m x B + k x F.
   const Vec3 tau_h = R.transpose() * (s.outputs.magnetic_torque +
-                                      (R * d.head_offset).cross(s.outputs.magnetic_force));
+                                      (R * d.magnet_offset).cross(s.outputs.magnetic_force));
   const Vec3 tau_fluid = d.resistance.B.transpose() * (R.transpose() * s.outputs.velocity) + d.resistance.C * w_h;
   EXPECT_LT((tau_fluid - tau_h).norm(), 1e-9 * tau_h.norm());
   // The magnet sits at the head: the field was evaluated at O_h + k.
-  EXPECT_LT((s.outputs.magnet_position - (s.position + R * d.head_offset)).norm(), 1e-15);
+  EXPECT_LT((s.outputs.magnet_position - (s.position + R * d.magnet_offset)).norm(), 1e-15);
   // Torque is m x B with the field at that point.
   const Vec3 m_w = R * d.dipole;
   EXPECT_LT((s.outputs.magnetic_torque - m_w.cross(s.outputs.field)).norm(), 1e-18);
@@ -214,7 +214,7 @@ TEST(SwimmerDynamics, MagneticForceIsTheGradientOfMDotB) {
   sim.advance(0.02);  // currents settle (loop 2 kHz)
   sim.setDevicePose(0, p, PlantModel::initialOrientation(Vec3(0, 1, 1), 0.3));
   const DeviceSnapshot s = sim.device(0);
-  const Vec3 m_w = s.orientation * model.device(0).dipole;
+  const Vec3 m_w = s.orientation * model.swimmer(0).dipole;
   const Vec3 pm = s.outputs.magnet_position;
   const Vec3 i = sim.currents();
   Vec3 f_fd;

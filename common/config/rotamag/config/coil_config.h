@@ -7,13 +7,9 @@
 #include <string>
 #include "rotamag/control/field_allocation.h"
 #include "rotamag/magnetics/coil_system.h"
+#include "rotamag/util/config_error.h"
 
 namespace rotamag {
-
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 struct AmplifierLimits {
   double continuous_current = 8.0;  // [A] (AMC S16A8, seed ch.2 sec.4.1)

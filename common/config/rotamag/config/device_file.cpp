@@ -1,41 +1,19 @@
 // Device files -> DeviceDescription, validated on load (the one reader for the plant and the localization).
 #include "rotamag/config/device_file.h"
 
-#include <cmath>
-#include <sstream>
-
 #include "rotamag/config/yaml_reader.h"
 
 namespace rotamag {
 namespace {
 
-struct TypeName {
-  DeviceType type;
-  const char* name;
-};
-// Every device type a file may name. Issue 9: rolling_sphere, threaded_capsule.
-constexpr TypeName kDeviceTypes[] = {
-    {DeviceType::kHelicalSwimmer, "helical_swimmer"},
-};
-
-std::string num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
-std::string acceptedList() {
-  std::string list;
-  for (const TypeName& t : kDeviceTypes) list += std::string(list.empty() ? "" : ", ") + t.name;
-  return list;
-}
+std::string acceptedList() { return device::acceptedDeviceTypeList(); }
 
 DeviceType readType(const YamlReader& y, const YAML::Node& root) {
   if (!y.has(root, "type")) return DeviceType::kHelicalSwimmer;
   const YAML::Node n = root["type"];
   if (!n.IsScalar() || n.Scalar().empty()) y.fail(n, "type", "must be a device type (accepted: " + acceptedList() + ")");
-  for (const TypeName& t : kDeviceTypes)
-    if (n.Scalar() == t.name) return t.type;
+  // The names come from the device-type registry (rotamag/device/device_types.h).
+  if (const device::DeviceTypeEntry* t = device::findDeviceType(n.Scalar())) return t->type;
   y.fail(n, "type", "unsupported device type '" + n.Scalar() + "' (accepted: " + acceptedList() + ")");
 }
 
@@ -113,47 +91,6 @@ void readHelicalSwimmer(const YamlReader& y, const YAML::Node& root, DeviceDescr
 }
 
 }  // namespace
-
-const char* deviceTypeName(DeviceType type) {
-  for (const TypeName& t : kDeviceTypes)
-    if (t.type == type) return t.name;
-  return "unknown";
-}
-
-std::vector<std::string> acceptedDeviceTypes() {
-  std::vector<std::string> out;
-  for (const TypeName& t : kDeviceTypes) out.emplace_back(t.name);
-  return out;
-}
-
-void validate(const DeviceDescription& s) {
-  const std::string where = (s.source_file.empty() ? std::string("device") : s.source_file) + ": ";
-  auto bad = [&](const std::string& what) { throw ConfigError(where + what); };
-  bool known_type = false;
-  for (const TypeName& t : kDeviceTypes) known_type = known_type || t.type == s.type;
-  if (!known_type) bad("type: unsupported device type (accepted: " + acceptedList() + ")");
-  if (s.device_id.empty() || s.device_id.size() > 31) bad("device_id: must be 1..31 characters (IDL string<32>)");
-  if (!(s.turns > 0)) bad("helix.turns: must be > 0");
-  if (!(s.helix_radius > 0)) bad("helix.radius: must be > 0");
-  if (!(s.pitch > 0)) bad("helix.pitch: must be > 0");
-  if (!(s.filament_radius > 0) || s.filament_radius >= s.helix_radius)
-    bad("helix.filament_radius: must be > 0 and smaller than the helix radius (got " + num(s.filament_radius) + ")");
-  if (!(s.head_radius >= 0)) bad("head.radius: must be >= 0");
-  if (!std::isfinite(s.head_offset)) bad("head.offset: must be finite");
-  if (s.head_radius > 0 && std::abs(s.head_offset) < s.head_radius)
-    bad("head.offset: the head (radius " + num(s.head_radius) + " m) would contain O_h");
-  if (!(s.moment > 0) || !std::isfinite(s.moment)) bad("magnet.moment: must be > 0");
-  if (std::abs(s.dipole_direction.norm() - 1.0) > 1e-9) bad("magnet.direction: must be a unit vector");
-  if (!(s.mass > 0)) bad("mass: must be > 0");
-  if (!(s.volume > 0)) bad("volume: must be > 0");
-  if (!std::isfinite(s.com_offset)) bad("center_of_mass_offset: must be finite");
-  if (s.resistance_model == ResistanceModel::kMeasured) {
-    if (!(s.measured.a11 > 0)) bad("measured.a11: must be > 0");
-    if (!(s.measured.a22 > 0)) bad("measured.a22: must be > 0");
-    if (!std::isfinite(s.measured.b11)) bad("measured.b11: must be finite");
-    if (!(s.measured.viscosity > 0)) bad("measured.viscosity: must be > 0");
-  }
-}
 
 DeviceDescription loadDeviceFile(const std::string& path) {
   const YamlReader y(path);

@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "rotamag/config/environment_file.h"
 #include "rotamag/config/yaml_reader.h"
 
 namespace rotamag::plant {
@@ -15,6 +16,47 @@ std::string num(double v) {
   std::ostringstream os;
   os << v;
   return os.str();
+}
+
+// field_sources: [{type: coils} | {type: rotating_dipole, moment, moment_direction, spin_axis, position,
+//                 orientation (w, x, y, z), spin_angle}]
+std::vector<FieldSourceConfig> readFieldSources(const YamlReader& y, const YAML::Node& list) {
+  if (!list.IsSequence() || list.size() == 0)
+    y.fail(list, "field_sources", "must be a non-empty list of {type: coils} or {type: rotating_dipole, ...}");
+  std::vector<FieldSourceConfig> out;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const std::string ctx = "field_sources[" + std::to_string(k) + "]";
+    const YAML::Node n = list[k];
+    y.requireMap(n, ctx);
+    const std::string type = y.requiredNonEmptyString(n, ctx, "type");
+    FieldSourceConfig f;
+    if (type == "coils") {
+      y.onlyKeys(n, ctx, {"type"});
+      f.kind = FieldSourceConfig::Kind::kCoils;
+    } else if (type == "rotating_dipole") {
+      y.onlyKeys(n, ctx, {"type", "moment", "moment_direction", "spin_axis", "position", "orientation", "spin_angle"});
+      f.kind = FieldSourceConfig::Kind::kRotatingDipole;
+      f.magnet.moment = y.requiredPositive(n, ctx, "moment");
+      f.magnet.moment_direction = y.vec3(n, ctx, "moment_direction", f.magnet.moment_direction);
+      if (f.magnet.moment_direction.norm() < 1e-12) y.fail(n["moment_direction"], ctx + ".moment_direction", "must not be zero");
+      f.magnet.spin_axis = y.vec3(n, ctx, "spin_axis", f.magnet.spin_axis);
+      if (f.magnet.spin_axis.norm() < 1e-12) y.fail(n["spin_axis"], ctx + ".spin_axis", "must not be zero");
+      f.state.position = y.vec3(y.require(n, ctx, "position"), ctx + ".position");
+      if (y.has(n, "orientation")) {
+        const YAML::Node q = n["orientation"];
+        const std::vector<double> v = y.numbers(q, ctx + ".orientation", 4);  // world_R_magnet (w, x, y, z)
+        const Quat quat(v[0], v[1], v[2], v[3]);
+        if (!(std::abs(quat.norm() - 1.0) < 1e-6))
+          y.fail(q, ctx + ".orientation", "must be a unit quaternion [w, x, y, z] (|q| = " + num(quat.norm()) + ")");
+        f.state.orientation = quat.normalized();
+      }
+      f.state.spin_angle = y.number(n, ctx, "spin_angle", 0.0);
+    } else {
+      y.fail(n["type"], ctx + ".type", "unknown field source '" + type + "' (accepted: coils, rotating_dipole)");
+    }
+    out.push_back(f);
+  }
+  return out;
 }
 
 }  // namespace
@@ -28,6 +70,25 @@ void validate(const PlantConfig& c) {
   if (!(c.fluid.density >= 0)) bad("fluid.density: must be >= 0");
   if (!c.gravity.allFinite()) bad("gravity: must be finite");
   if (!(c.amplifier.peak_time > 0)) bad("amplifier.peak_time: must be > 0");
+  if (c.field_sources.empty()) bad("field_sources: at least one source is required");
+  int coil_sources = 0;
+  for (std::size_t k = 0; k < c.field_sources.size(); ++k) {
+    const FieldSourceConfig& f = c.field_sources[k];
+    const std::string ctx = "field_sources[" + std::to_string(k) + "]: ";
+    if (f.kind == FieldSourceConfig::Kind::kCoils) {
+      ++coil_sources;
+      continue;
+    }
+    const field::DipoleMagnet& m = f.magnet;
+    if (!(m.moment > 0) || !std::isfinite(m.moment)) bad(ctx + "moment: must be > 0");
+    if (!(m.moment_direction.allFinite() && m.moment_direction.norm() > 1e-12))
+      bad(ctx + "moment_direction: must be a non-zero vector");
+    if (!(m.spin_axis.allFinite() && m.spin_axis.norm() > 1e-12)) bad(ctx + "spin_axis: must be a non-zero vector");
+    if (!f.state.position.allFinite() || !f.state.orientation.coeffs().allFinite() ||
+        !(f.state.orientation.norm() > 0.5) || !std::isfinite(f.state.spin_angle))
+      bad(ctx + "position, orientation and spin_angle must be finite (orientation a unit quaternion)");
+  }
+  if (coil_sources > 1) bad("field_sources: the coils may be listed once");
   for (int ch = 0; ch < CoilSystem::kChannels; ++ch) {
     const HelmholtzPair& p = c.coils.system.pair(ch);
     const double min_bw = p.resistance / (2.0 * kPi * p.inductance);
@@ -60,19 +121,15 @@ PlantConfig loadPlantConfig(const std::string& path) {
   const YamlReader y(path);
   const YAML::Node root = loadYamlFile(path);
   y.requireMap(root, "");
-  y.onlyKeys(root, "", {"fluid", "gravity", "coils", "amplifier", "devices", "integration", "publish", "cameras"});
+  y.onlyKeys(root, "",
+             {"fluid", "gravity", "coils", "amplifier", "field_sources", "devices", "integration", "publish", "cameras"});
   PlantConfig c;
   c.source_file = path;
 
-  const YAML::Node fluid = root["fluid"];
-  if (fluid.IsDefined() && !fluid.IsNull()) {
-    y.requireMap(fluid, "fluid");
-    y.onlyKeys(fluid, "fluid", {"viscosity", "density"});
-    c.fluid.viscosity = y.positive(fluid, "fluid", "viscosity", c.fluid.viscosity);
-    c.fluid.density = y.number(fluid, "fluid", "density", c.fluid.density);
-    if (c.fluid.density < 0) y.fail(fluid["density"], "fluid.density", "must be >= 0");
-  }
-  c.gravity = y.vec3(root, "", "gravity", c.gravity);
+  // fluid and gravity: the common reader (the CLI reads the same keys with it).
+  const DeviceEnvironment env = readEnvironment(y, root);
+  c.fluid = env.fluid;
+  c.gravity = env.gravity;
 
   if (y.has(root, "coils")) {
     const YAML::Node n = root["coils"];
@@ -89,6 +146,8 @@ PlantConfig loadPlantConfig(const std::string& path) {
         y.positive(amp, "amplifier", "current_loop_bandwidth", c.amplifier.current_loop_bandwidth);
     c.amplifier.peak_time = y.positive(amp, "amplifier", "peak_time", c.amplifier.peak_time);
   }
+
+  if (y.has(root, "field_sources")) c.field_sources = readFieldSources(y, root["field_sources"]);
 
   const YAML::Node devices = y.require(root, "", "devices");
   if (!devices.IsSequence() || devices.size() == 0) y.fail(devices, "devices", "must be a non-empty list");

@@ -1,5 +1,5 @@
 #pragma once
-// Plant simulator configuration: deploy/config/plant.yaml (fluid, gravity, coils, amplifier dynamics,
+// Plant simulator configuration: deploy/config/plant.yaml (fluid, gravity, coils, amplifier dynamics, field sources,
 // devices, integration, publishing, cameras) and the device files it lists (deploy/config/devices/*.yaml, read by
 // rotamag::loadDeviceFile in common/config). Validated on load; every error is a rotamag::ConfigError naming the
 // file, the key and the reason.
@@ -8,15 +8,14 @@
 
 #include "rotamag/config/coil_config.h"
 #include "rotamag/config/device_file.h"
+#include "rotamag/field/field_source.h"
 #include "rotamag/util/types.h"
 
 namespace rotamag::plant {
 
-// Seed ch.2 sec.4.2: the experiments ran in corn syrup, eta ~ 2500 cP, rho ~ 1.36 g/ml.
-struct FluidConfig {
-  double viscosity = 2.5;   // eta [Pa s]
-  double density = 1360.0;  // rho [kg/m^3]
-};
+// The fluid (seed ch.2 sec.4.2: corn syrup) is the core's (rotamag/device/device_model.h), read by the common
+// readEnvironment (rotamag/config/environment_file.h).
+using FluidConfig = ::rotamag::FluidConfig;
 
 // A device file is read by the one reader in common/ (rotamag/config/device_file.h), shared with the localization;
 // the plant's names for it are aliases, so DeviceSpec, ResistanceModel::kMeasured, loadDeviceSpec and
@@ -40,6 +39,16 @@ struct AmplifierDynamics {
   double peak_time = 2.0;                  // [s] time at peak current before the i^2 t foldback (S16A8: 2 s)
 };
 
+// One entry of `field_sources:` (docs/decisions.md, "Field sources and device types (issue 9)"). Absent = the coils
+// alone, as before. `coils` is the amplifier-driven coil system of `coils:`; `rotating_dipole` is an actuator magnet
+// (seed ch.4) held at a fixed pose and spin angle until the magnet drive moves it.
+struct FieldSourceConfig {
+  enum class Kind { kCoils, kRotatingDipole };
+  Kind kind = Kind::kCoils;
+  field::DipoleMagnet magnet;  // kRotatingDipole
+  field::DipoleState state;    // kRotatingDipole: fixed pose and spin angle
+};
+
 struct IntegrationConfig {
   double step = 1e-3;         // [s] input sampling / output interval; CVODE steps adaptively inside it
   double rtol = 1e-6;         // CVODE relative tolerance
@@ -59,6 +68,7 @@ struct PlantConfig {
   std::string coils_file;      // resolved path; empty = defaultCoilConfig()
   CoilConfig coils = defaultCoilConfig();
   AmplifierDynamics amplifier;
+  std::vector<FieldSourceConfig> field_sources{FieldSourceConfig{}};  // default: the coils
   std::vector<DevicePlacement> devices;
   IntegrationConfig integration;
   PublishConfig publish;

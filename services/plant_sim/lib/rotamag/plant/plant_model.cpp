@@ -1,6 +1,9 @@
 #include "rotamag/plant/plant_model.h"
 
 #include <cmath>
+#include <stdexcept>
+
+#include "rotamag/device/device_types.h"
 
 namespace rotamag::plant {
 
@@ -9,20 +12,38 @@ PlantModel::PlantModel(PlantConfig config) : config_(std::move(config)) {
   for (int c = 0; c < kChannels; ++c)
     amplifiers_[c] = AmplifierChannel::make(config_.coils.system.pair(c), config_.coils.amplifiers[c],
                                             config_.amplifier);
+  // Each device's model from the device-type registry (the file's `type:`).
+  DeviceEnvironment env;
+  env.fluid = config_.fluid;
+  env.gravity = config_.gravity;
   devices_.reserve(config_.devices.size());
-  for (const DevicePlacement& p : config_.devices)
-    devices_.push_back(DeviceModel::make(p.spec, config_.fluid, config_.gravity));
+  for (const DevicePlacement& p : config_.devices) devices_.push_back(device::makeDeviceModel(p.spec, env));
+  // The applied field: every configured source (default: the coils alone).
+  for (const FieldSourceConfig& f : config_.field_sources) {
+    if (f.kind == FieldSourceConfig::Kind::kCoils)
+      coil_source_ = sources_.add(std::make_unique<field::CoilFieldSource>(config_.coils.system));
+    else
+      sources_.add(std::make_unique<field::RotatingDipoleSource>(f.magnet, f.state));
+  }
 }
 
 int PlantModel::deviceIndex(const std::string& device_id) const {
   for (int k = 0; k < deviceCount(); ++k)
-    if (devices_[k].device_id == device_id) return k;
+    if (devices_[k]->deviceId() == device_id) return k;
   return -1;
+}
+
+const device::HelicalSwimmerModel& PlantModel::swimmer(int k) const {
+  const auto* s = dynamic_cast<const device::HelicalSwimmerModel*>(devices_[k].get());
+  if (!s) throw std::logic_error("plant: device " + devices_[k]->deviceId() + " is not a helical_swimmer");
+  return *s;
 }
 
 PlantWorkspace PlantModel::makeWorkspace() const {
   PlantWorkspace ws;
   ws.devices.resize(devices_.size());
+  ws.sources = sources_;
+  ws.coil_source = coil_source_;
   return ws;
 }
 
@@ -65,11 +86,12 @@ void PlantModel::derivative(double t, const double* y, const PlantInputs& in, Pl
     ws.servo[c] = so;
     ydot[c] = coilCurrentRate(amplifiers_[c], so.voltage, y[c]);
   }
-  const Vec3 currents(y[0], y[1], y[2]);
-  const CoilSystem& coils = config_.coils.system;
+  // The coil source's state is the integrated currents; the other sources hold their configured state.
+  if (ws.coil_source >= 0)
+    static_cast<field::CoilFieldSource&>(ws.sources.source(ws.coil_source)).setCurrents(Vec3(y[0], y[1], y[2]));
 
   for (int k = 0; k < deviceCount(); ++k) {
-    const DeviceModel& d = devices_[k];
+    const device::BodyDynamics& d = devices_[k]->dynamics();
     const double* s = y + deviceOffset(k);
     double* ds = ydot + deviceOffset(k);
     const Vec3 p(s[0], s[1], s[2]);
@@ -77,10 +99,10 @@ void PlantModel::derivative(double t, const double* y, const PlantInputs& in, Pl
     const double n2 = qw * qw + qx * qx + qy * qy + qz * qz;
     const Mat3 R = Quat(qw, qx, qy, qz).normalized().toRotationMatrix();  // world_R_helix
 
-    // Exact Biot-Savart field and gradient of the pairs at the magnet centre O_m = O_h + k.
-    const Vec3 k_w = R * d.head_offset;
+    // Field and gradient of every source at the magnet centre O_m = O_h + k (coils: exact Biot-Savart).
+    const Vec3 k_w = R * d.magnet_offset;
     const Vec3 pm = p + k_w;
-    const FieldSample fs = coils.field(currents, pm);
+    const FieldSample fs = ws.sources.sample(pm);
     const Vec3 m_w = R * d.dipole;
     const Vec3 tau_mag = m_w.cross(fs.b);                  // tau = m x B
     const Vec3 f_mag = fs.grad.transpose() * m_w;           // F = grad(m . B): F_j = m_i dB_i/dx_j

@@ -1,7 +1,8 @@
 #pragma once
 // The simulated physical world as one const model: three amplifier channels on the Helmholtz pairs
-// (RL circuits, seed ch.2 sec.4.1, Table 1), the exact loop field and gradient at each magnet, and each
-// swimmer's low-Reynolds-number 6-DOF motion (seed ch.2 eq 35 inverted). The right-hand side is
+// (RL circuits, seed ch.2 sec.4.1, Table 1), the applied field and gradient at each magnet summed over the field
+// sources (the coils, exact loop field, fed by the amplifier currents; rotating dipoles, seed ch.4 eq 3), and each
+// device's low-Reynolds-number 6-DOF motion (its device type's mobility, e.g. seed ch.2 eq 35 inverted). The right-hand side is
 // allocation-free and writes its intermediate results into a caller-owned workspace.
 //
 // State vector y (all SI):
@@ -11,11 +12,14 @@
 //     [3..6]           world_R_helix as a quaternion (w, x, y, z)
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "rotamag/config/coil_config.h"
+#include "rotamag/device/device_model.h"
+#include "rotamag/device/helical_swimmer.h"
+#include "rotamag/field/field_source.h"
 #include "rotamag/plant/amplifier.h"
-#include "rotamag/plant/device_model.h"
 #include "rotamag/plant/plant_config.h"
 
 namespace rotamag::plant {
@@ -41,6 +45,8 @@ struct DeviceOutputs {
 struct PlantWorkspace {
   std::array<ServoOutput, CoilSystem::kChannels> servo{};
   std::vector<DeviceOutputs> devices;
+  field::FieldSourceSet sources;  // the configured sources; their state (coil currents) is set per evaluation
+  int coil_source = -1;           // index of the CoilFieldSource in `sources`, -1 if the coils apply no field
 };
 
 class PlantModel {
@@ -56,7 +62,10 @@ class PlantModel {
   const CoilSystem& coils() const { return config_.coils.system; }
   const AmplifierChannel& amplifier(int channel) const { return amplifiers_[channel]; }
   int deviceCount() const { return static_cast<int>(devices_.size()); }
-  const DeviceModel& device(int k) const { return devices_[k]; }
+  // Device k's model (its type's dynamics, step-out, planner inverse, appearance).
+  const device::DeviceModel& device(int k) const { return *devices_[k]; }
+  // Device k as a helical swimmer (reports, tests); throws std::logic_error if it is of another type.
+  const device::HelicalSwimmerModel& swimmer(int k) const;
   int deviceIndex(const std::string& device_id) const;  // -1 if unknown
 
   int stateSize() const { return kChannels + kDeviceStates * deviceCount(); }
@@ -73,7 +82,9 @@ class PlantModel {
  private:
   PlantConfig config_;
   std::array<AmplifierChannel, kChannels> amplifiers_;
-  std::vector<DeviceModel> devices_;
+  std::vector<std::shared_ptr<const device::DeviceModel>> devices_;
+  field::FieldSourceSet sources_;  // prototype of the workspace's sources (state at its configured values)
+  int coil_source_ = -1;
 };
 
 }  // namespace rotamag::plant

@@ -28,7 +28,11 @@ void logPlantSummary(const PlantModel& model) {
   }
   const double b_ref = referenceFieldMagnitude(model);
   for (int k = 0; k < model.deviceCount(); ++k) {
-    const DeviceModel& d = model.device(k);
+    if (model.device(k).type() != DeviceType::kHelicalSwimmer) {
+      spdlog::info("plant: device {}: type {}", model.device(k).deviceId(), deviceTypeName(model.device(k).type()));
+      continue;
+    }
+    const device::HelicalSwimmerModel& d = model.swimmer(k);
     const HelicalMobility hm = d.helicalMobility();
     const HelicalMobility hd = d.helicalMobilityDiagonal();
     spdlog::info("plant: device {}: resistance model {}", d.device_id,

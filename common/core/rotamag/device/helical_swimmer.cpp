@@ -1,15 +1,20 @@
-#include "rotamag/plant/device_model.h"
+// type: helical_swimmer (seed ch.2): RFT or measured resistance, mobility, step-out, the eq 54 inverse.
+#include "rotamag/device/helical_swimmer.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <sstream>
 #include <stdexcept>
 
-namespace rotamag::plant {
+#include "rotamag/util/config_error.h"
 
-DeviceModel DeviceModel::make(const DeviceSpec& spec, const FluidConfig& fluid, const Vec3& gravity) {
+namespace rotamag::device {
+
+HelicalSwimmerModel HelicalSwimmerModel::make(const DeviceDescription& spec, const FluidConfig& fluid,
+                                              const Vec3& gravity) {
   validate(spec);
-  DeviceModel d;
+  HelicalSwimmerModel d;
+  d.spec = spec;
   d.device_id = spec.device_id;
   d.model = spec.resistance_model;
 
@@ -53,7 +58,7 @@ DeviceModel DeviceModel::make(const DeviceSpec& spec, const FluidConfig& fluid, 
   }
   d.mobility6 = llt.solve(Mat6::Identity());
 
-  d.head_offset = Vec3(spec.head_offset, 0.0, 0.0);
+  d.magnet_offset = Vec3(spec.head_offset, 0.0, 0.0);
   d.dipole = spec.moment * spec.dipole_direction.normalized();
   d.com_offset = Vec3(spec.com_offset, 0.0, 0.0);
   d.mass = spec.mass;
@@ -63,7 +68,7 @@ DeviceModel DeviceModel::make(const DeviceSpec& spec, const FluidConfig& fluid, 
   return d;
 }
 
-HelicalMobility DeviceModel::helicalMobility() const {
+HelicalMobility HelicalSwimmerModel::helicalMobility() const {
   const Mat3 D = resistance.D();
   const Mat3 E = resistance.E();
   HelicalMobility m;
@@ -73,7 +78,7 @@ HelicalMobility DeviceModel::helicalMobility() const {
   return m;
 }
 
-HelicalMobility DeviceModel::helicalMobilityDiagonal() const {
+HelicalMobility HelicalSwimmerModel::helicalMobilityDiagonal() const {
   HelicalMobility m;
   m.d11 = 1.0 / resistance.A(0, 0);
   m.d22 = 1.0 / resistance.A(1, 1);
@@ -81,10 +86,33 @@ HelicalMobility DeviceModel::helicalMobilityDiagonal() const {
   return m;
 }
 
-double DeviceModel::effectiveAxialDrag() const { return 1.0 / mobility6(3, 3); }
+double HelicalSwimmerModel::effectiveAxialDrag() const { return 1.0 / mobility6(3, 3); }
 
-double DeviceModel::stepOutRate(double field_magnitude) const {
+double HelicalSwimmerModel::stepOutRate(double field_magnitude) const {
   return dipole.norm() * field_magnitude / effectiveAxialDrag();
 }
 
-}  // namespace rotamag::plant
+FieldRotation HelicalSwimmerModel::fieldRotationFor(const Vec3& velocity) const {
+  // f = W g^ with W >= 0: the direction of the net weight (up for a buoyant swimmer); any direction when W = 0.
+  const double w = net_weight.norm();
+  const Vec3 g_dir = w > 0.0 ? Vec3(net_weight / w) : Vec3(-Vec3::UnitZ());
+  const HelicalVelocitySolution s = solveHelicalVelocity(velocity, g_dir, w, helicalMobility());
+  FieldRotation r;
+  r.axis = s.axis;
+  r.omega = s.omega;
+  r.axis_arbitrary = s.axis_arbitrary;
+  return r;
+}
+
+CameraAppearance HelicalSwimmerModel::appearance() const {
+  CameraAppearance a;
+  a.turns = spec.turns;
+  a.helix_radius = spec.helix_radius;
+  a.pitch = spec.pitch;
+  a.filament_radius = spec.filament_radius;
+  a.head_radius = spec.head_radius;
+  a.head_offset = spec.head_offset;
+  return a;
+}
+
+}  // namespace rotamag::device

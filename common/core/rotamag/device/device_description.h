@@ -1,0 +1,53 @@
+#pragma once
+// What one device file says (deploy/config/devices/*.yaml): type, geometry, magnet, mass, resistance model.
+// Fluid-independent. Plain data in the core; the YAML reader is rotamag/config/device_file.h (the one reader for
+// every process), the dynamics built from it are rotamag/device/device_model.h.
+#include <string>
+
+#include "rotamag/util/types.h"
+
+namespace rotamag {
+
+// The `type:` of a device file; its file spelling and its model factory are in rotamag/device/device_types.h.
+// Room for the rolling sphere/cylinder, threaded capsule (ch.3, ch.4) and soft-magnetic body (ch.5).
+enum class DeviceType { kHelicalSwimmer };
+
+enum class ResistanceModel { kRft, kMeasured };
+
+// The entries of eq 35 the seed measured by sinking/hover experiments (ch.2 sec.4.3), in corn syrup.
+struct MeasuredResistance {
+  double a11 = 0.42;        // [N s/m]
+  double a22 = 4.4;         // [N s/m]
+  double b11 = -3.9e-5;     // [N s]
+  double viscosity = 2.5;   // [Pa s] of the fluid they were measured in (entries scale linearly with eta)
+};
+
+// One device file: type, geometry, magnet, mass and the choice of resistance model. Fluid-independent.
+// The helix and head are also what the cameras see (the localization's device geometry reads them).
+struct DeviceDescription {
+  DeviceType type = DeviceType::kHelicalSwimmer;
+  std::string device_id;
+  std::string source_file;         // the file it was read from ("" when built in code)
+  // Helix (seed ch.2 fig.2): right-handed, x_h along the axis, origin O_h at the helix centre.
+  double turns = 3.5;              // n
+  double helix_radius = 420e-6;    // r_h [m]
+  double pitch = 1e-3;             // axial advance per turn [m]; tan(theta) = 2 pi r_h / pitch
+  double filament_radius = 0.1e-3; // equivalent round-filament radius for the slender-body drag [m]
+  // Spherical head of radius r_m with centre at k = head_offset x_h (eqs 31-34).
+  double head_radius = 0.4726e-3;  // [m]
+  double head_offset = -2.25e-3;   // signed along x_h [m]; negative = behind O_h (swimming is along +x_h)
+  // Magnet at the head centre, dipole fixed in the helix frame.
+  Vec3 dipole_direction = Vec3::UnitZ();  // unit, helix frame
+  double moment = 5.0e-4;          // |m| [A m^2]
+  double mass = 8.9e-6;            // [kg]
+  double volume = 1.31e-9;         // displaced volume for buoyancy [m^3]
+  double com_offset = 0.0;         // centre of mass less buoyancy along x_h from O_h [m] (weight acts there)
+  ResistanceModel resistance_model = ResistanceModel::kRft;
+  MeasuredResistance measured;     // used when resistance_model = measured
+};
+
+// The checks a device file is held to, for descriptions from a file or built in code (tests, benches); throws
+// ConfigError "source_file: key: reason" ("device: ..." without a source file).
+void validate(const DeviceDescription& device);
+
+}  // namespace rotamag

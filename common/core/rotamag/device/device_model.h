@@ -1,0 +1,78 @@
+#pragma once
+// A device type's model: what the plant integrates, what the planner inverts, what the cameras see. One interface
+// for every device a file may name (rotamag/device/device_types.h picks the implementation by `type:`).
+//   - dynamics():      the inputs of the low-Reynolds-number 6-DOF motion (seed ch.2 eq 35 about the body origin):
+//                      resistance and mobility, where the magnet and the net weight sit, the dipole.
+//   - stepOutRate():   the largest synchronous rotation rate for a field magnitude (seed ch.3 eq 3).
+//   - fieldRotationFor(): the planner-side inverse, desired velocity -> field rotation axis and rate.
+//   - appearance():    the silhouette parameters the cameras need (taken from the description).
+// A const model: built once from a description and the fluid, no mutable state.
+#include <string>
+
+#include "rotamag/device/device_description.h"
+#include "rotamag/util/types.h"
+
+namespace rotamag {
+
+// Seed ch.2 sec.4.2: the experiments ran in corn syrup, eta ~ 2500 cP, rho ~ 1.36 g/ml.
+struct FluidConfig {
+  double viscosity = 2.5;   // eta [Pa s]
+  double density = 1360.0;  // rho [kg/m^3]
+};
+
+// What a device model depends on besides its own file: the fluid and gravity (plant.yaml).
+struct DeviceEnvironment {
+  FluidConfig fluid;
+  Vec3 gravity = Vec3(0.0, 0.0, -kStandardGravity);  // [m/s^2]
+};
+
+}  // namespace rotamag
+
+namespace rotamag::device {
+
+// Inputs of the 6-DOF low-Reynolds motion, body frame b (origin at the body's reference point, for the swimmer
+// O_h with x_b = x_h): [v; omega]_b = mobility6 [f; tau]_b (seed ch.2 eq 35 inverted).
+struct BodyDynamics {
+  Mat6 resistance6 = Mat6::Identity();  // [A B; B^T C] about the body origin
+  Mat6 mobility6 = Mat6::Identity();    // its inverse
+  Vec3 magnet_offset = Vec3::Zero();    // body origin -> magnet centre, body frame [m]
+  Vec3 dipole = Vec3::Zero();           // m in the body frame [A m^2]
+  Vec3 com_offset = Vec3::Zero();       // where the net weight acts, body frame [m]
+  Vec3 net_weight = Vec3::Zero();       // (mass - rho V) g, world [N]
+};
+
+// The planner-side inverse: the field rotation that produces a desired device velocity.
+struct FieldRotation {
+  Vec3 axis = Vec3::UnitZ();     // unit rotation axis of the field (world)
+  double omega = 0.0;            // >= 0 [rad/s]
+  bool axis_arbitrary = false;   // any axis works (e.g. the swimmer at v = d22 f): omega is what matters
+};
+
+// How the cameras see the device: the silhouette of a helix (possibly of zero turns) with a spherical head, in the
+// body frame. Today's consumer (the localization's device geometry) reads the same numbers from the description.
+struct CameraAppearance {
+  double turns = 0.0;
+  double helix_radius = 0.0;     // [m]
+  double pitch = 0.0;            // [m]
+  double filament_radius = 0.0;  // [m]
+  double head_radius = 0.0;      // [m]
+  double head_offset = 0.0;      // along x_b [m]
+};
+
+class DeviceModel {
+ public:
+  virtual ~DeviceModel() = default;
+
+  virtual DeviceType type() const = 0;
+  virtual const DeviceDescription& description() const = 0;
+  const std::string& deviceId() const { return description().device_id; }
+
+  virtual const BodyDynamics& dynamics() const = 0;
+  // Largest synchronous rotation rate [rad/s] in a field of this magnitude [T].
+  virtual double stepOutRate(double field_magnitude) const = 0;
+  // Field rotation giving `velocity` [m/s] (world) at steady state, under this model's own net weight.
+  virtual FieldRotation fieldRotationFor(const Vec3& velocity) const = 0;
+  virtual CameraAppearance appearance() const = 0;
+};
+
+}  // namespace rotamag::device
