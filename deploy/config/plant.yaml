@@ -15,6 +15,16 @@ amplifier:                # AMC S16A8 current-mode servo; current and voltage li
   current_loop_bandwidth: 2000   # [Hz] (R + Kp) / (2 pi L)
   peak_time: 2.0                 # [s] at peak current before the i^2 t foldback to the continuous current
 
+# Optional: the field sources the plant sums (default: the coils alone). A rotating_dipole is an actuator magnet
+# (seed ch.4) at a fixed pose and spin angle; docs/plant.md "Field, torque and force".
+# field_sources:
+#   - type: coils
+#   - type: rotating_dipole
+#     moment: 12.6
+#     moment_direction: [0, 0, 1]
+#     spin_axis: [1, 0, 0]
+#     position: [0, 0, 0.1]
+
 devices:
   - file: devices/swimmer.yaml
     initial_position: [0, 0, 0]  # O_h [m]
