@@ -29,3 +29,18 @@ endif()
 target_include_directories(rotamag_dds ${scope} ${CMAKE_CURRENT_SOURCE_DIR}/dds)
 target_link_libraries(rotamag_dds ${scope} rotamag_core rotamag_idl fastrtps fastcdr spdlog::spdlog Threads::Threads)
 target_compile_definitions(rotamag_dds ${scope} ROTAMAG_SOURCE_DIR="${ROTAMAG_SOURCE_DIR}")
+
+# Camera models shared by the plant's simulated cameras and the localization (camera model, rig and calibration
+# files, checkerboard calibration, device geometry, silhouette renderer). OpenCV + Eigen, no DDS.
+file(GLOB_RECURSE ROTAMAG_CAMERA_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/camera/rotamag/*.cpp)
+add_library(rotamag_camera STATIC ${ROTAMAG_CAMERA_SOURCES})
+target_include_directories(rotamag_camera PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/camera)
+target_include_directories(rotamag_camera SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(rotamag_camera PUBLIC rotamag_config Eigen3::Eigen
+  opencv_core opencv_imgproc opencv_calib3d opencv_imgcodecs)
+
+# Camera calibrations and frames <-> the DDS contract (idl/camera.idl), for the plant and the localization.
+file(GLOB_RECURSE ROTAMAG_CAMERA_DDS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/camera_dds/rotamag/*.cpp)
+add_library(rotamag_camera_dds STATIC ${ROTAMAG_CAMERA_DDS_SOURCES})
+target_include_directories(rotamag_camera_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/camera_dds)
+target_link_libraries(rotamag_camera_dds PUBLIC rotamag_camera rotamag_dds)

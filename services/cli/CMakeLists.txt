@@ -1,8 +1,8 @@
 # Operator CLI `rotamag`. DDS-free pieces live in rotamag_cli_lib (unit-tested).
 add_library(rotamag_cli_lib STATIC solve_commands.cpp calibrate_swimmer.cpp model_calibration.cpp waypoints_file.cpp)
 target_include_directories(rotamag_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rotamag_cli_lib PUBLIC rotamag_core rotamag_planner rotamag_plant nlohmann_json::nlohmann_json yaml-cpp)
+target_link_libraries(rotamag_cli_lib PUBLIC rotamag_core rotamag_config rotamag_plant nlohmann_json::nlohmann_json yaml-cpp)
 
 add_executable(rotamag main.cpp dds_experiment.cpp)
-target_link_libraries(rotamag PRIVATE rotamag_cli_lib rotamag_dds rotamag_vision CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(rotamag PRIVATE rotamag_cli_lib rotamag_dds rotamag_camera CLI11::CLI11 spdlog::spdlog)
 set_target_properties(rotamag PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -25,7 +25,7 @@
 #include "rotamag/msg/devicePubSubTypes.h"
 #include "rotamag/msg/healthPubSubTypes.h"
 #include "rotamag/config/device_calibration.h"
-#include "rotamag/vision/camera_calibration.h"
+#include "rotamag/camera/camera_calibration.h"
 #include "solve_commands.h"
 #include "waypoints_file.h"
 
@@ -303,7 +303,7 @@ int run(int argc, char** argv) {
       return 0;
     }
     if (*cal_camera) {
-      const double rms = vision::calibrateCameraFromImages(images, cv::Size(board_cols, board_rows), square, camera_out);
+      const double rms = camera::calibrateCameraFromImages(images, cv::Size(board_cols, board_rows), square, camera_out);
       std::cout << "wrote " << camera_out << ": RMS reprojection error " << rms << " px over " << images.size()
                 << " images" << std::endl;
       return 0;

@@ -1,20 +1,20 @@
-# Localization: the vision library rotamag_vision (cameras, silhouette renderer, segmentation, stereo, tracker,
-# calibration; OpenCV + Eigen, no DDS), its DDS message helpers rotamag_vision_dds, and rotamag-localization.
+# Localization: the vision library rotamag_vision (segmentation, centroid model, stereo estimator, tracker,
+# localizer, frame checks and grouping, video input, localization.yaml; OpenCV + Eigen, no DDS) on the common
+# camera models (rotamag_camera, common/camera), its DDS message helpers rotamag_vision_dds, and
+# rotamag-localization.
 file(GLOB_RECURSE ROTAMAG_VISION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/rotamag/*.cpp)
 add_library(rotamag_vision STATIC ${ROTAMAG_VISION_SOURCES})
 target_include_directories(rotamag_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
-# rotamag_config (common/config): the validating YAML reader and the one device-file reader (rotamag::loadDeviceFile,
-# shared with the plant; loadDeviceGeometry takes the helix and head from it). yaml-cpp stays for the files only the
-# localization reads (localization.yaml, cameras.yaml, calibrations), which go through the same YamlReader.
-target_link_libraries(rotamag_vision PUBLIC rotamag_config Eigen3::Eigen yaml-cpp
-  opencv_core opencv_imgproc opencv_calib3d opencv_videoio opencv_imgcodecs opencv_video)  # video: cv::KalmanFilter
+# rotamag_config (common/config, through rotamag_camera): the validating YAML reader for localization.yaml.
+target_link_libraries(rotamag_vision PUBLIC rotamag_camera rotamag_config Eigen3::Eigen yaml-cpp
+  opencv_core opencv_imgproc opencv_calib3d opencv_videoio opencv_video)  # video: cv::KalmanFilter
 target_include_directories(rotamag_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
-# CameraModel <-> CameraCalibration, frames <-> CameraFrame: for the plant simulator and the service.
+# Frames -> the localizer's input, poses -> DevicePose; calibrations and frames: rotamag_camera_dds (common).
 file(GLOB_RECURSE ROTAMAG_VISION_DDS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/adapter/rotamag/*.cpp)
 add_library(rotamag_vision_dds STATIC ${ROTAMAG_VISION_DDS_SOURCES})
 target_include_directories(rotamag_vision_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/adapter)
-target_link_libraries(rotamag_vision_dds PUBLIC rotamag_vision rotamag_dds)
+target_link_libraries(rotamag_vision_dds PUBLIC rotamag_vision rotamag_camera_dds rotamag_dds)
 
 add_executable(rotamag-localization main.cpp)
 target_link_libraries(rotamag-localization PRIVATE rotamag_vision_dds spdlog::spdlog CLI11::CLI11)

@@ -13,13 +13,14 @@
 #include <spdlog/spdlog.h>
 
 #include "rotamag/config/coil_config.h"
+#include "rotamag/dds/camera_messages.h"
 #include "rotamag/dds/node.h"
 #include "rotamag/dds/sim_clock.h"
 #include "rotamag/msg/cameraPubSubTypes.h"
 #include "rotamag/msg/devicePubSubTypes.h"
-#include "rotamag/vision/camera_messages.h"
 #include "rotamag/vision/frame_grouper.h"
 #include "rotamag/vision/localization_config.h"
+#include "rotamag/vision/localizer_messages.h"
 #include "rotamag/vision/video_source.h"
 
 using namespace rotamag;
@@ -102,10 +103,10 @@ int main(int argc, char** argv) {
     ErrorReporter errors(node);
     auto pose_writer = node.makeWriter<msg::DevicePosePubSubType>(rotamag::dds::topic::kDevicePose, "stream");
 
-    std::vector<CameraModel> cameras = cfg.rig.models();
+    std::vector<camera::CameraModel> cameras = cfg.rig.models();
     std::mutex calib_mutex;
-    std::optional<std::vector<CameraModel>> new_cameras;  // from the calibration topic, applied by the worker
-    auto make_localizer = [&](const std::vector<CameraModel>& cams) {
+    std::optional<std::vector<camera::CameraModel>> new_cameras;  // from the calibration topic, applied by the worker
+    auto make_localizer = [&](const std::vector<camera::CameraModel>& cams) {
       auto loc = std::make_unique<Localizer>(cams, cfg.devices, cfg.settings, cfg.rig.render);
       for (const auto& c : cams)
         spdlog::info("localization: camera {} {}x{} fx {:.1f} at ({:.4f}, {:.4f}, {:.4f}) m", c.camera_id, c.width,
@@ -185,9 +186,9 @@ int main(int argc, char** argv) {
         calib_reader = node.makeReader<msg::CameraCalibrationPubSubType>(
             rotamag::dds::topic::kCameraCalibration, "state", [&](const msg::CameraCalibration& m, const auto&) {
               try {
-                const CameraModel cam = fromCalibrationMsg(m);
+                const camera::CameraModel cam = rotamag::dds::fromCalibrationMsg(m);
                 std::lock_guard<std::mutex> lock(calib_mutex);
-                std::vector<CameraModel> next = new_cameras ? *new_cameras : cameras;
+                std::vector<camera::CameraModel> next = new_cameras ? *new_cameras : cameras;
                 bool known = false;
                 for (auto& c : next)
                   if (c.camera_id == cam.camera_id) {

@@ -1,6 +1,6 @@
 # Plant simulator: the model library (no DDS, no OpenCV; unit-tested in tests/unit/plant), its DDS adapter with the
-# simulated cameras (rotamag_plant_dds: links rotamag_vision_dds from services/localization, the vision library and
-# its message helpers), and the executable.
+# simulated cameras (rotamag_plant_dds, on the common camera models and their DDS conversion: rotamag_camera,
+# rotamag_camera_dds), and the executable.
 file(GLOB_RECURSE ROTAMAG_PLANT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/rotamag/*.cpp)
 add_library(rotamag_plant STATIC ${ROTAMAG_PLANT_SOURCES})
 target_include_directories(rotamag_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
@@ -8,12 +8,9 @@ target_link_libraries(rotamag_plant PUBLIC rotamag_core rotamag_config
   SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
   yaml-cpp spdlog::spdlog Threads::Threads)
 
-if(NOT TARGET rotamag_vision_dds)
-  message(FATAL_ERROR "services/plant_sim needs rotamag_vision_dds (services/localization): do not skip localization")
-endif()
 add_library(rotamag_plant_dds STATIC plant_dds.cpp camera_publisher.cpp plant_cameras.cpp)
 target_include_directories(rotamag_plant_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rotamag_plant_dds PUBLIC rotamag_plant rotamag_dds rotamag_vision rotamag_vision_dds)
+target_link_libraries(rotamag_plant_dds PUBLIC rotamag_plant rotamag_dds rotamag_camera rotamag_camera_dds)
 
 add_executable(rotamag-plant-sim main.cpp)
 target_link_libraries(rotamag-plant-sim PRIVATE rotamag_plant_dds CLI11::CLI11)

@@ -13,20 +13,20 @@
 #include <string>
 #include <thread>
 
+#include "rotamag/dds/camera_messages.h"
 #include "rotamag/msg/cameraPubSubTypes.h"
-#include "rotamag/vision/camera_messages.h"
 
 namespace rotamag::plant {
 namespace {
 constexpr int kCameraThreadNice = 10;
 }  // namespace
 
-CameraPublisher::Camera::Camera(const vision::RigCamera& rc, const vision::RenderSettings& settings,
-                                const vision::DeviceGeometry& default_geometry)
+CameraPublisher::Camera::Camera(const camera::RigCamera& rc, const camera::RenderSettings& settings,
+                                const camera::DeviceGeometry& default_geometry)
     : renderer(rc.model, settings, default_geometry, rc.exposure_time),
       exposure_time(rc.exposure_time),
-      calibration(vision::toCalibrationMsg(rc.model)) {
-  vision::prepareFrameMsg(rc.model, frame);  // id, size, "mono8"; data sized once to width * height
+      calibration(dds::toCalibrationMsg(rc.model)) {
+  dds::prepareFrameMsg(rc.model, frame);  // id, size, "mono8"; data sized once to width * height
 }
 
 CameraPublisher::CameraPublisher(const PlantCameras& cams, double step, dds::Node& node)
@@ -36,7 +36,7 @@ CameraPublisher::CameraPublisher(const PlantCameras& cams, double step, dds::Nod
       slot_(static_cast<int>(cams.geometry.size())) {
   if (!cams.enabled()) throw std::invalid_argument("CameraPublisher: the camera rig has no cameras");
   if (geometry_.empty()) throw std::invalid_argument("CameraPublisher: no device geometry");
-  for (const vision::RigCamera& rc : cams.rig.cameras) {
+  for (const camera::RigCamera& rc : cams.rig.cameras) {
     auto cam = std::make_unique<Camera>(rc, cams.rig.render, geometry_.front());
     cam->frame_writer = node_.makeWriter<msg::CameraFramePubSubType>(dds::topic::kCameraFrame, "frame");
     // One calibration writer per camera: each keeps its own keep-last-1 transient-local history, so a late
@@ -104,7 +104,7 @@ void CameraPublisher::cameraLoop() {
       }
       for (auto& cam : cameras_) {
         // Into the sample's own buffer, stamped with the exposure instant on the plant's clock.
-        vision::renderFrame(cam->renderer, placements_, snapshot_.stamp_ns, cam->exposure_time, cam->frame);
+        dds::renderFrame(cam->renderer, placements_, snapshot_.stamp_ns, cam->exposure_time, cam->frame);
         // Counted on the Node by the integration thread (onStep): this thread takes no lock the loop needs.
         if (cam->frame_writer->write(cam->frame)) published_.fetch_add(1);
       }

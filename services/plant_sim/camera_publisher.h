@@ -20,7 +20,7 @@
 #include "rotamag/plant/frame_schedule.h"
 #include "rotamag/plant/frame_slot.h"
 #include "rotamag/plant/plant_simulator.h"
-#include "rotamag/vision/silhouette_renderer.h"
+#include "rotamag/camera/silhouette_renderer.h"
 
 namespace rotamag::plant {
 
@@ -49,9 +49,9 @@ class CameraPublisher {
 
  private:
   struct Camera {
-    Camera(const vision::RigCamera& rc, const vision::RenderSettings& settings,
-           const vision::DeviceGeometry& default_geometry);
-    vision::SilhouetteRenderer renderer;
+    Camera(const camera::RigCamera& rc, const camera::RenderSettings& settings,
+           const camera::DeviceGeometry& default_geometry);
+    camera::SilhouetteRenderer renderer;
     double exposure_time;    // [s]
     msg::CameraFrame frame;  // data sized once to width * height; rendered into in place
     std::unique_ptr<dds::Writer<msg::CameraFrame>> frame_writer;
@@ -62,13 +62,13 @@ class CameraPublisher {
   void cameraLoop();  // camera thread
 
   dds::Node& node_;
-  const std::vector<vision::DeviceGeometry> geometry_;  // the placements point into this; never resized
+  const std::vector<camera::DeviceGeometry> geometry_;  // the placements point into this; never resized
   FrameSchedule schedule_;
   FrameSlot slot_;
   std::vector<std::unique_ptr<Camera>> cameras_;
   // Camera thread only.
   PoseSnapshot snapshot_;
-  std::vector<vision::DevicePlacement> placements_;
+  std::vector<camera::DevicePlacement> placements_;
   uint64_t frame_sets_ = 0;     // read after join
   double busy_ms_total_ = 0.0;  // render + publish time of every frame set [ms]
   double busy_ms_max_ = 0.0;

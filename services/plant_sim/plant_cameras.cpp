@@ -5,7 +5,7 @@
 namespace rotamag::plant {
 
 // The camera-side model of the one device description (common/config device_file.h).
-vision::DeviceGeometry renderGeometry(const DeviceSpec& spec) { return vision::deviceGeometry(spec); }
+camera::DeviceGeometry renderGeometry(const DeviceSpec& spec) { return camera::deviceGeometry(spec); }
 
 void validate(const PlantCameras& cams, const PlantConfig& config) {
   const std::string where = (config.source_file.empty() ? std::string("plant config") : config.source_file) +
@@ -27,7 +27,7 @@ void validate(const PlantCameras& cams, const PlantConfig& config) {
        << "]: frames are taken at integration steps";
     bad(os.str());
   }
-  for (const vision::RigCamera& c : cams.rig.cameras) {
+  for (const camera::RigCamera& c : cams.rig.cameras) {
     const std::string& id = c.model.camera_id;
     if (id.empty() || id.size() > 31) bad("camera_id '" + id + "' must be 1..31 characters (IDL string<32>)");
     const long pixels = static_cast<long>(c.model.width) * c.model.height;
@@ -49,7 +49,7 @@ PlantCameras loadPlantCameras(const PlantConfig& config) {
   cams.rig_file = config.cameras_file;
   if (!cams.rig_file.empty()) {
     try {
-      cams.rig = vision::loadCameraRig(cams.rig_file);  // its errors name the rig file, line and key
+      cams.rig = camera::loadCameraRig(cams.rig_file);  // its errors name the rig file, line and key
     } catch (const ConfigError& e) {
       throw ConfigError((config.source_file.empty() ? std::string("plant config") : config.source_file) +
                         ": cameras: " + e.what());

@@ -1,13 +1,13 @@
 #pragma once
 // The simulated cameras of a plant: the camera rig named by plant.yaml's `cameras:` key (cameras.yaml, read by
-// rotamag::vision::loadCameraRig) and, per plant device, the geometry the renderer draws, taken from that
+// rotamag::camera::loadCameraRig) and, per plant device, the geometry the renderer draws, taken from that
 // device's DeviceSpec so that what the cameras see is the swimmer that is simulated.
 #include <string>
 #include <vector>
 
 #include "rotamag/plant/plant_config.h"
-#include "rotamag/vision/camera_rig.h"
-#include "rotamag/vision/device_geometry.h"
+#include "rotamag/camera/camera_rig.h"
+#include "rotamag/camera/device_geometry.h"
 
 namespace rotamag::plant {
 
@@ -16,15 +16,15 @@ inline constexpr long kMaxFramePixels = 1228800;
 
 struct PlantCameras {
   std::string rig_file;                          // resolved cameras.yaml ("" = no cameras)
-  vision::CameraRig rig;                         // empty camera list when there are no cameras
-  std::vector<vision::DeviceGeometry> geometry;  // one per plant device, in PlantConfig order
+  camera::CameraRig rig;                         // empty camera list when there are no cameras
+  std::vector<camera::DeviceGeometry> geometry;  // one per plant device, in PlantConfig order
 
   bool enabled() const { return !rig.cameras.empty(); }
 };
 
 // Helix (turns, radius, pitch, filament radius) and head (radius, offset along x_h) of a device spec, in the
 // renderer's terms. Both use the centre line of seed ch.2 eq 4 with phi in [-n pi, n pi] about O_h.
-vision::DeviceGeometry renderGeometry(const DeviceSpec& spec);
+camera::DeviceGeometry renderGeometry(const DeviceSpec& spec);
 
 // Loads config.cameras_file (none: no cameras) and checks it against the plant. Throws ConfigError naming the
 // plant file and the rig file: frame_rate above 1 / integration.step (frames are taken at integration steps),

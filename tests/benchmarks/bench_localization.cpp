@@ -10,10 +10,11 @@
 #include <vector>
 
 #include "rotamag/vision/blob_detector.h"
-#include "rotamag/vision/camera_rig.h"
+#include "rotamag/camera/camera_rig.h"
 #include "rotamag/vision/localizer.h"
-#include "rotamag/vision/silhouette_renderer.h"
+#include "rotamag/camera/silhouette_renderer.h"
 
+using namespace rotamag::camera;
 using namespace rotamag::vision;
 
 namespace {

@@ -46,7 +46,7 @@ TEST_F(CameraDds, FramesAndLatchedCalibrationsArrive) {
   with_rig.cameras_file = configPath("cameras.yaml");
   const PlantCameras cams = loadPlantCameras(with_rig);
   ASSERT_EQ(cams.rig.cameras.size(), 2u);
-  const vision::CameraModel& cam0 = cams.rig.cameras[0].model;
+  const camera::CameraModel& cam0 = cams.rig.cameras[0].model;
 
   dds::Node plant_node("plant-camera-test");
   dds::Node viewer("viewer-camera-test");

@@ -9,7 +9,7 @@
 
 #include "plant_cameras.h"
 #include "plant_test_util.h"
-#include "rotamag/vision/silhouette_renderer.h"
+#include "rotamag/camera/silhouette_renderer.h"
 
 namespace rotamag::plant {
 namespace {
@@ -56,7 +56,7 @@ TEST(PlantCameras, ShippedPlantRendersTheShippedRigWithTheSimulatedGeometry) {
   EXPECT_DOUBLE_EQ(cams.rig.frame_rate, 30.0);
   ASSERT_EQ(cams.geometry.size(), 1u);
   // deploy/config/devices/swimmer.yaml, as written there.
-  const vision::DeviceGeometry& g = cams.geometry[0];
+  const camera::DeviceGeometry& g = cams.geometry[0];
   EXPECT_DOUBLE_EQ(g.turns, 3.5);
   EXPECT_DOUBLE_EQ(g.helix_radius, 420e-6);
   EXPECT_DOUBLE_EQ(g.pitch, 1e-3);
@@ -73,7 +73,7 @@ TEST(PlantCameras, RenderGeometryFollowsTheDeviceSpec) {
   s.filament_radius = 0.05e-3;
   s.head_radius = 0.3e-3;
   s.head_offset = 2.5e-3;
-  const vision::DeviceGeometry g = renderGeometry(s);
+  const camera::DeviceGeometry g = renderGeometry(s);
   EXPECT_DOUBLE_EQ(g.turns, 5.0);
   EXPECT_DOUBLE_EQ(g.helix_radius, 0.6e-3);
   EXPECT_DOUBLE_EQ(g.pitch, 0.8e-3);
@@ -159,12 +159,12 @@ TEST(PlantCameras, ErrorsOfTheRigFileNameBothFiles) {
 TEST(PlantCameras, RenderedSilhouetteHasTheSizeOfTheSimulatedDevice) {
   const PlantConfig c = loadPlantConfig(configPath("plant.yaml"));
   const PlantCameras cams = loadPlantCameras(c);
-  const vision::RigCamera& cam0 = cams.rig.cameras[0];
+  const camera::RigCamera& cam0 = cams.rig.cameras[0];
   ASSERT_EQ(cam0.model.camera_id, "camera0");
-  auto extent = [&](const vision::DeviceGeometry& g, int& width, int& height) {
-    vision::SilhouetteRenderer r(cam0.model, cams.rig.render, g, cam0.exposure_time);
+  auto extent = [&](const camera::DeviceGeometry& g, int& width, int& height) {
+    camera::SilhouetteRenderer r(cam0.model, cams.rig.render, g, cam0.exposure_time);
     r.setNoise(false);
-    std::vector<vision::DevicePlacement> d(1);
+    std::vector<camera::DevicePlacement> d(1);
     d[0].orientation = PlantModel::initialOrientation(Vec3::UnitZ(), 0.0);
     d[0].geometry = &g;
     std::vector<uint8_t> img(static_cast<std::size_t>(cam0.model.width) * cam0.model.height);
@@ -189,7 +189,7 @@ TEST(PlantCameras, RenderedSilhouetteHasTheSizeOfTheSimulatedDevice) {
   // A fatter helix in the spec gives a wider silhouette: the renderer follows the spec, not its own default.
   DeviceSpec fat = s;
   fat.helix_radius = 0.8e-3;
-  const vision::DeviceGeometry g_fat = renderGeometry(fat);
+  const camera::DeviceGeometry g_fat = renderGeometry(fat);
   extent(g_fat, w, h);
   EXPECT_NEAR(w, 2 * (fat.helix_radius + fat.filament_radius) * px_per_m, 2.0);  // 57.6 px
 }

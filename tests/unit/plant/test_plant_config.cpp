@@ -14,7 +14,7 @@
 #include "plant_test_util.h"
 #include "rotamag/config/device_file.h"
 #include "rotamag/plant/device_model.h"
-#include "rotamag/vision/device_geometry.h"
+#include "rotamag/camera/device_geometry.h"
 
 namespace rotamag::plant {
 namespace {
@@ -133,7 +133,7 @@ TEST(PlantDeviceFile, EveryShippedFileLoadsForThePlantAndTheLocalizationWithTheS
     EXPECT_EQ(s.moment, d.moment);
     EXPECT_EQ(s.resistance_model, d.resistance_model);
     // The geometry the localization gets is the plant's, number for number.
-    const vision::DeviceGeometry g = vision::loadDeviceGeometry(f);
+    const camera::DeviceGeometry g = camera::loadDeviceGeometry(f);
     EXPECT_EQ(g.turns, s.turns);
     EXPECT_EQ(g.helix_radius, s.helix_radius);
     EXPECT_EQ(g.pitch, s.pitch);
@@ -171,7 +171,7 @@ TEST(PlantDeviceFile, MisspeltKeyIsTheSameErrorForThePlantAndTheLocalization) {
     const std::string p = writeTemp("dev_misspelt.yaml", text);
 
     const std::string plant_error = errorOf([&] { loadDeviceSpec(p); });
-    const std::string vision_error = errorOf([&] { vision::loadDeviceGeometry(p); });
+    const std::string vision_error = errorOf([&] { camera::loadDeviceGeometry(p); });
     const std::string prefix = p + ":" + std::to_string(line) + ": " + c.key + ": unknown key (allowed: ";
     EXPECT_EQ(plant_error.rfind(prefix, 0), 0u) << plant_error << "\nexpected to start with: " << prefix;
     EXPECT_EQ(vision_error, plant_error);
@@ -186,7 +186,7 @@ TEST(PlantDeviceFile, UnsupportedTypeIsAClearError) {
   const std::string p = writeTemp("dev_sphere.yaml", "device_id: sphere1\ntype: rolling_sphere\nsphere: {radius: 1e-3}\n");
   const std::string e = errorOf([&] { loadDeviceSpec(p); });
   EXPECT_EQ(e, p + ":2: type: unsupported device type 'rolling_sphere' (accepted: helical_swimmer)");
-  EXPECT_EQ(errorOf([&] { vision::loadDeviceGeometry(p); }), e);
+  EXPECT_EQ(errorOf([&] { camera::loadDeviceGeometry(p); }), e);
   // Not a name at all.
   EXPECT_NE(errorOf([&] { loadDeviceSpec(writeTemp("dev_type_list.yaml", "type: [a]\n")); }).find("type: "),
             std::string::npos);

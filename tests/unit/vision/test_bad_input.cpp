@@ -6,6 +6,7 @@
 #include "rotamag/vision/localizer.h"
 #include "vision_test_util.h"
 
+using namespace rotamag::camera;
 using namespace rotamag::vision;
 using rotamag::vision::test::Scene;
 

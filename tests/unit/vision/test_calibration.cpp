@@ -8,9 +8,10 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "rotamag/vision/camera_calibration.h"
-#include "rotamag/vision/camera_rig.h"
+#include "rotamag/camera/camera_calibration.h"
+#include "rotamag/camera/camera_rig.h"
 
+using namespace rotamag::camera;
 using namespace rotamag::vision;
 
 TEST(VisionCalibration, RecoversIntrinsicsFromRenderedBoards) {

@@ -5,9 +5,10 @@
 #include <fstream>
 
 #include "rotamag/config/coil_config.h"
-#include "rotamag/vision/camera_rig.h"
+#include "rotamag/camera/camera_rig.h"
 #include "rotamag/vision/localization_config.h"
 
+using namespace rotamag::camera;
 using namespace rotamag::vision;
 
 TEST(VisionCameraFiles, ShippedRigMatchesDefaultAndGeometry) {

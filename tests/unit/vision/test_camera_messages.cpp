@@ -1,11 +1,18 @@
-// The DDS message helpers the plant simulator and the service use (no participant is created).
+// The DDS message helpers the plant simulator and the service use (no participant is created): the common camera
+// ones (rotamag/dds/camera_messages.h) and the localizer's.
 #include <gtest/gtest.h>
 
 #include "rotamag/config/coil_config.h"
-#include "rotamag/vision/camera_messages.h"
+#include "rotamag/dds/camera_messages.h"
+#include "rotamag/vision/localizer_messages.h"
 #include "vision_test_util.h"
 
+using namespace rotamag::camera;
 using namespace rotamag::vision;
+using rotamag::dds::fromCalibrationMsg;
+using rotamag::dds::prepareFrameMsg;
+using rotamag::dds::renderFrame;
+using rotamag::dds::toCalibrationMsg;
 
 TEST(VisionCameraMessages, CalibrationRoundTripAndRenderedFrameMessagesLocalize) {
   test::Scene scene;

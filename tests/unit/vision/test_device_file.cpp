@@ -12,9 +12,10 @@
 
 #include "rotamag/config/coil_config.h"
 #include "rotamag/config/device_file.h"
-#include "rotamag/vision/device_geometry.h"
+#include "rotamag/camera/device_geometry.h"
 #include "rotamag/vision/localization_config.h"
 
+using namespace rotamag::camera;
 using namespace rotamag::vision;
 using rotamag::ConfigError;
 

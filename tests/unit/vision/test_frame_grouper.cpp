@@ -3,6 +3,7 @@
 
 #include "rotamag/vision/frame_grouper.h"
 
+using namespace rotamag::camera;
 using namespace rotamag::vision;
 
 TEST(VisionFrameGrouper, CompletesByStampAndTimesOut) {

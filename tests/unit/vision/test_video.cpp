@@ -13,6 +13,7 @@
 #include "rotamag/vision/video_source.h"
 #include "vision_test_util.h"
 
+using namespace rotamag::camera;
 using namespace rotamag::vision;
 using rotamag::vision::test::Scene;
 

@@ -5,9 +5,9 @@
 
 #include <opencv2/core.hpp>
 
-#include "rotamag/vision/camera_rig.h"
-#include "rotamag/vision/device_geometry.h"
-#include "rotamag/vision/silhouette_renderer.h"
+#include "rotamag/camera/camera_rig.h"
+#include "rotamag/camera/device_geometry.h"
+#include "rotamag/camera/silhouette_renderer.h"
 
 namespace rotamag::vision::test {
 
@@ -23,16 +23,16 @@ inline Eigen::Quaterniond orientationAlong(const Eigen::Vector3d& axis, double r
 }
 
 struct Scene {
-  CameraRig rig = defaultCameraRig();
-  DeviceGeometry geometry;
-  std::vector<SilhouetteRenderer> renderers;
+  camera::CameraRig rig = camera::defaultCameraRig();
+  camera::DeviceGeometry geometry;
+  std::vector<camera::SilhouetteRenderer> renderers;
   std::vector<cv::Mat> frames;
 
   Scene() {
     for (const auto& c : rig.cameras) renderers.emplace_back(c.model, rig.render, geometry, c.exposure_time);
     frames.resize(renderers.size());
   }
-  const std::vector<cv::Mat>& render(const std::vector<DevicePlacement>& devices) {
+  const std::vector<cv::Mat>& render(const std::vector<camera::DevicePlacement>& devices) {
     for (size_t i = 0; i < renderers.size(); ++i) renderers[i].render(devices, frames[i]);
     return frames;
   }

@@ -1,4 +1,4 @@
-#include "rotamag/vision/camera_calibration.h"
+#include "rotamag/camera/camera_calibration.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -7,9 +7,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "rotamag/vision/camera_rig.h"
+#include "rotamag/camera/camera_rig.h"
 
-namespace rotamag::vision {
+namespace rotamag::camera {
 
 CalibrationResult calibrateCamera(const std::vector<std::string>& image_paths, cv::Size board, double square,
                                   const std::string& camera_id) {
@@ -136,4 +136,4 @@ cv::Mat renderCheckerboard(const CameraModel& camera, const cv::Matx33d& board_R
   return out;
 }
 
-}  // namespace rotamag::vision
+}  // namespace rotamag::camera

@@ -9,9 +9,9 @@
 
 #include <opencv2/core.hpp>
 
-#include "rotamag/vision/camera_model.h"
+#include "rotamag/camera/camera_model.h"
 
-namespace rotamag::vision {
+namespace rotamag::camera {
 
 struct CalibrationResult {
   CameraModel camera;
@@ -36,4 +36,4 @@ cv::Mat renderCheckerboard(const CameraModel& camera, const cv::Matx33d& board_R
                            cv::Size inner_corners, double square_size, double noise_sigma = 1.0,
                            unsigned seed = 1);
 
-}  // namespace rotamag::vision
+}  // namespace rotamag::camera

@@ -1,4 +1,4 @@
-#include "rotamag/vision/camera_model.h"
+#include "rotamag/camera/camera_model.h"
 
 #include <cmath>
 #include <sstream>
@@ -7,7 +7,7 @@
 
 #include "rotamag/config/coil_config.h"
 
-namespace rotamag::vision {
+namespace rotamag::camera {
 
 void CameraModel::validate() const {
   auto bad = [&](const std::string& why) { throw ConfigError("camera '" + camera_id + "': " + why); };
@@ -116,4 +116,4 @@ CameraModel lookAtCamera(const std::string& id, const Eigen::Vector3d& eye, cons
   return cam;
 }
 
-}  // namespace rotamag::vision
+}  // namespace rotamag::camera

@@ -8,7 +8,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
-namespace rotamag::vision {
+namespace rotamag::camera {
 
 struct CameraModel {
   std::string camera_id = "camera0";
@@ -48,4 +48,4 @@ struct CameraModel {
 CameraModel lookAtCamera(const std::string& id, const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
                          const Eigen::Vector3d& down, double f, int width, int height);
 
-}  // namespace rotamag::vision
+}  // namespace rotamag::camera

@@ -1,4 +1,4 @@
-#include "rotamag/vision/camera_rig.h"
+#include "rotamag/camera/camera_rig.h"
 
 #include <fstream>
 #include <iomanip>
@@ -7,7 +7,7 @@
 
 #include "rotamag/config/yaml_reader.h"
 
-namespace rotamag::vision {
+namespace rotamag::camera {
 
 namespace {
 
@@ -59,7 +59,7 @@ void saveCameraCalibration(const std::string& path, const CameraModel& cam, doub
   std::ofstream os(path);
   if (!os) throw ConfigError(path + ": cannot write file");
   os << std::setprecision(12);
-  os << "# Camera calibration (OpenCV pinhole + k1 k2 p1 p2 k3), read by rotamag::vision::loadCameraCalibration.\n";
+  os << "# Camera calibration (OpenCV pinhole + k1 k2 p1 p2 k3), read by rotamag::camera::loadCameraCalibration.\n";
   os << "# x_cam = rotation * x_world + translation; pixels [px], translation [m].\n";
   os << "camera_id: " << cam.camera_id << "\n";
   os << "width: " << cam.width << "\nheight: " << cam.height << "\n";
@@ -147,4 +147,4 @@ CameraRig defaultCameraRig() {
   return rig;
 }
 
-}  // namespace rotamag::vision
+}  // namespace rotamag::camera

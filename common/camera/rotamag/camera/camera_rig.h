@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "rotamag/vision/camera_model.h"
+#include "rotamag/camera/camera_model.h"
 
-namespace rotamag::vision {
+namespace rotamag::camera {
 
 // Throws ConfigError naming the file, line and key.
 CameraModel loadCameraCalibration(const std::string& path);
@@ -47,4 +47,4 @@ CameraRig loadCameraRig(const std::string& path);
 // The shipped two-camera rig without reading any file (same numbers as deploy/config/cameras.yaml).
 CameraRig defaultCameraRig();
 
-}  // namespace rotamag::vision
+}  // namespace rotamag::camera

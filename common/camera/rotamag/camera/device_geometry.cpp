@@ -1,11 +1,11 @@
-#include "rotamag/vision/device_geometry.h"
+#include "rotamag/camera/device_geometry.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "rotamag/config/coil_config.h"  // ConfigError
 
-namespace rotamag::vision {
+namespace rotamag::camera {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
@@ -66,4 +66,4 @@ DeviceGeometry loadDeviceGeometry(const std::string& path) {
   return g;
 }
 
-}  // namespace rotamag::vision
+}  // namespace rotamag::camera

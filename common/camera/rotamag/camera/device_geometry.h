@@ -10,7 +10,7 @@
 
 #include "rotamag/config/device_file.h"
 
-namespace rotamag::vision {
+namespace rotamag::camera {
 
 struct DeviceGeometry {
   double turns = 3.5;               // n
@@ -47,4 +47,4 @@ struct DevicePlacement {
   const DeviceGeometry* geometry = nullptr;                    // null = the renderer's default geometry
 };
 
-}  // namespace rotamag::vision
+}  // namespace rotamag::camera

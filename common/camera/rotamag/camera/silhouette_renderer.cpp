@@ -1,4 +1,4 @@
-#include "rotamag/vision/silhouette_renderer.h"
+#include "rotamag/camera/silhouette_renderer.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-namespace rotamag::vision {
+namespace rotamag::camera {
 
 namespace {
 constexpr int kShift = 4;               // cv::circle fractional bits: 1/16 px positions and radii
@@ -168,4 +168,4 @@ void SilhouetteRenderer::render(const std::vector<DevicePlacement>& devices, uin
   render(devices, view);
 }
 
-}  // namespace rotamag::vision
+}  // namespace rotamag::camera

@@ -10,11 +10,11 @@
 
 #include <opencv2/core.hpp>
 
-#include "rotamag/vision/camera_model.h"
-#include "rotamag/vision/camera_rig.h"
-#include "rotamag/vision/device_geometry.h"
+#include "rotamag/camera/camera_model.h"
+#include "rotamag/camera/camera_rig.h"
+#include "rotamag/camera/device_geometry.h"
 
-namespace rotamag::vision {
+namespace rotamag::camera {
 
 class SilhouetteRenderer {
  public:
@@ -61,4 +61,4 @@ class SilhouetteRenderer {
   uint32_t rng_ = 1;
 };
 
-}  // namespace rotamag::vision
+}  // namespace rotamag::camera

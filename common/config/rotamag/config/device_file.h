@@ -1,7 +1,7 @@
 #pragma once
 // Device files (deploy/config/devices/*.yaml) -> DeviceDescription: the ONE reader of a device file, shared by the
 // plant simulator (rotamag::plant::loadDeviceSpec builds its dynamics from it) and the localization
-// (rotamag::vision::loadDeviceGeometry takes the helix and head from it), so both see the same numbers and the
+// (rotamag::camera::loadDeviceGeometry takes the helix and head from it), so both see the same numbers and the
 // same errors (docs/decisions.md, "One device-file reader (issue 8)").
 //
 // Validated on load with YamlReader: unknown keys are errors, and every error is a ConfigError

@@ -7,7 +7,7 @@
 
 namespace rotamag::vision {
 
-BlobDetector::BlobDetector(const CameraModel& camera, const SegmentationSettings& settings)
+BlobDetector::BlobDetector(const camera::CameraModel& camera, const SegmentationSettings& settings)
     : camera_(camera), settings_(settings) {
   binary_.create(camera.height, camera.width, CV_8UC1);
   blobs_.reserve(16);

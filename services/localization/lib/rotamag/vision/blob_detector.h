@@ -8,7 +8,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "rotamag/vision/camera_model.h"
+#include "rotamag/camera/camera_model.h"
 
 namespace rotamag::vision {
 
@@ -40,7 +40,7 @@ struct Blob {
 
 class BlobDetector {
  public:
-  BlobDetector(const CameraModel& camera, const SegmentationSettings& settings);
+  BlobDetector(const camera::CameraModel& camera, const SegmentationSettings& settings);
 
   // Segments `gray` (mono8, camera size) inside `rois` (clipped to the image; empty = the full frame).
   const std::vector<Blob>& detect(const cv::Mat& gray, const std::vector<cv::Rect>& rois);
@@ -51,7 +51,7 @@ class BlobDetector {
   void detectInRoi(const cv::Mat& gray, const cv::Rect& roi);
   int find(int i);
 
-  const CameraModel& camera_;
+  const camera::CameraModel& camera_;
   SegmentationSettings settings_;
   cv::Mat binary_;
   std::vector<std::vector<cv::Point>> contours_;

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "rotamag/vision/silhouette_renderer.h"
+#include "rotamag/camera/silhouette_renderer.h"
 
 namespace rotamag::vision {
 
@@ -14,15 +14,15 @@ constexpr int kRolls = 12;
 constexpr int kFirstReliable = 2;  // below 10 deg the axis is foreshortened to a few pixels; s * sin(alpha) ~ 0
 }  // namespace
 
-CentroidModel CentroidModel::calibrate(const DeviceGeometry& geometry, const CameraModel& reference,
-                                       const SegmentationSettings& segmentation, const RenderSettings& render) {
+CentroidModel CentroidModel::calibrate(const camera::DeviceGeometry& geometry, const camera::CameraModel& reference,
+                                       const SegmentationSettings& segmentation, const camera::RenderSettings& render) {
   const double distance = std::max(reference.centre().norm(), 20 * geometry.boundingRadius());
   // Viewing along +y from -distance, image down = -z: x_h = (sin a, cos a, 0) makes angle a with the ray.
-  const CameraModel cam = lookAtCamera("centroid_model", {0, -distance, 0}, {0, 0, 0}, {0, 0, -1},
+  const camera::CameraModel cam = camera::lookAtCamera("centroid_model", {0, -distance, 0}, {0, 0, 0}, {0, 0, -1},
                                        0.5 * (reference.fx() + reference.fy()), reference.width, reference.height);
-  RenderSettings rs = render;
+  camera::RenderSettings rs = render;
   rs.vignetting = 0;
-  SilhouetteRenderer renderer(cam, rs, geometry);
+  camera::SilhouetteRenderer renderer(cam, rs, geometry);
   renderer.setNoise(false);
   SegmentationSettings seg = segmentation;
   seg.min_area_px = 1;
@@ -32,7 +32,7 @@ CentroidModel CentroidModel::calibrate(const DeviceGeometry& geometry, const Cam
 
   CentroidModel model;
   cv::Mat frame;
-  std::vector<DevicePlacement> devices(1);
+  std::vector<camera::DevicePlacement> devices(1);
   devices[0].geometry = &geometry;
   const Eigen::Vector3d ray = Eigen::Vector3d::UnitY();
   for (int k = 0; k < kAngles; ++k) {

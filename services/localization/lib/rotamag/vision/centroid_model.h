@@ -9,8 +9,8 @@
 #include <array>
 
 #include "rotamag/vision/blob_detector.h"
-#include "rotamag/vision/camera_rig.h"
-#include "rotamag/vision/device_geometry.h"
+#include "rotamag/camera/camera_rig.h"
+#include "rotamag/camera/device_geometry.h"
 
 namespace rotamag::vision {
 
@@ -21,8 +21,8 @@ class CentroidModel {
   CentroidModel() = default;
   // `reference`: a camera like the ones in use (its focal length and distance to the workspace centre set the
   // pixel scale of the calibration renders).
-  static CentroidModel calibrate(const DeviceGeometry& geometry, const CameraModel& reference,
-                                 const SegmentationSettings& segmentation, const RenderSettings& render);
+  static CentroidModel calibrate(const camera::DeviceGeometry& geometry, const camera::CameraModel& reference,
+                                 const SegmentationSettings& segmentation, const camera::RenderSettings& render);
 
   // s [m] along x_h for a view at |cos(alpha)| = cos_alpha (alpha between x_h and the ray).
   double offset(double cos_alpha) const { return lookup(offset_, cos_alpha); }

@@ -9,7 +9,7 @@
 
 namespace rotamag::vision {
 
-DeviceEstimator::DeviceEstimator(const std::vector<CameraModel>& cameras, const EstimatorSettings& settings)
+DeviceEstimator::DeviceEstimator(const std::vector<camera::CameraModel>& cameras, const EstimatorSettings& settings)
     : cameras_(cameras), settings_(settings) {
   for (const auto& c : cameras) {
     rot_.push_back(c.rotation());

@@ -20,7 +20,7 @@
 #include <Eigen/Core>
 
 #include "rotamag/vision/blob_detector.h"
-#include "rotamag/vision/camera_model.h"
+#include "rotamag/camera/camera_model.h"
 #include "rotamag/vision/centroid_model.h"
 
 namespace rotamag::vision {
@@ -54,7 +54,7 @@ struct DeviceEstimate {
 
 class DeviceEstimator {
  public:
-  DeviceEstimator(const std::vector<CameraModel>& cameras, const EstimatorSettings& settings);
+  DeviceEstimator(const std::vector<camera::CameraModel>& cameras, const EstimatorSettings& settings);
 
   // `model`: the device's centroid model; `prior_axis` (may be null) resolves an unclear sign and stands in for
   // an undetermined axis. False if fewer than two cameras or the geometry is degenerate.
@@ -66,7 +66,7 @@ class DeviceEstimator {
                               const CentroidModel& model) const;
 
  private:
-  const std::vector<CameraModel>& cameras_;
+  const std::vector<camera::CameraModel>& cameras_;
   EstimatorSettings settings_;
   std::vector<Eigen::Matrix3d> rot_;
   std::vector<Eigen::Vector3d> centre_;

@@ -4,7 +4,7 @@
 
 namespace rotamag::vision {
 
-FrameStatus checkFrame(const CameraModel& camera, const FrameInput& f) {
+FrameStatus checkFrame(const camera::CameraModel& camera, const FrameInput& f) {
   if (!f.present) return FrameStatus::kMissing;
   if (!f.encoding || std::strcmp(f.encoding, "mono8") != 0) return FrameStatus::kBadEncoding;
   if (f.width != static_cast<uint32_t>(camera.width) || f.height != static_cast<uint32_t>(camera.height))
@@ -24,7 +24,7 @@ const char* toString(FrameStatus s) {
   return "?";
 }
 
-std::string describe(const CameraModel& camera, const FrameInput& f, FrameStatus s) {
+std::string describe(const camera::CameraModel& camera, const FrameInput& f, FrameStatus s) {
   std::string out = camera.camera_id + ": " + toString(s);
   switch (s) {
     case FrameStatus::kBadEncoding:

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string>
 
-#include "rotamag/vision/camera_model.h"
+#include "rotamag/camera/camera_model.h"
 
 namespace rotamag::vision {
 
@@ -26,9 +26,9 @@ struct FrameInput {
   bool present = false;
 };
 
-FrameStatus checkFrame(const CameraModel& camera, const FrameInput& frame);
+FrameStatus checkFrame(const camera::CameraModel& camera, const FrameInput& frame);
 const char* toString(FrameStatus s);
 // A one-line description for health reports: "camera1: wrong size 320x240 (calibrated 640x480)".
-std::string describe(const CameraModel& camera, const FrameInput& frame, FrameStatus s);
+std::string describe(const camera::CameraModel& camera, const FrameInput& frame, FrameStatus s);
 
 }  // namespace rotamag::vision

@@ -18,7 +18,7 @@ LocalizationConfig loadLocalizationConfig(const std::string& path) {
   else if (source == "video") cfg.source = FrameSource::kVideo;
   else r.fail(root["source"], "source", "must be 'dds' or 'video'");
   cfg.cameras_file = resolveRelative(path, r.string(root, "", "cameras_file", "cameras.yaml"));
-  cfg.rig = loadCameraRig(cfg.cameras_file);
+  cfg.rig = camera::loadCameraRig(cfg.cameras_file);
   cfg.use_calibration_topic = r.boolean(root, "", "use_calibration_topic", true);
 
   const YAML::Node devs = r.require(root, "", "devices");
@@ -32,7 +32,8 @@ LocalizationConfig loadLocalizationConfig(const std::string& path) {
     if (dc.device_id.empty() || dc.device_id.size() > 31) r.fail(d, ctx + ".device_id", "must have 1..31 characters");
     for (const auto& other : cfg.devices)
       if (other.device_id == dc.device_id) r.fail(d, ctx + ".device_id", "duplicate device_id");
-    if (d["geometry"].IsDefined()) dc.geometry = loadDeviceGeometry(resolveRelative(path, r.requiredString(d, ctx, "geometry")));
+    if (d["geometry"].IsDefined())
+      dc.geometry = camera::loadDeviceGeometry(resolveRelative(path, r.requiredString(d, ctx, "geometry")));
     if (d["initial_position"].IsDefined()) {
       const auto p = r.requiredNumbers(d, ctx, "initial_position", 3);
       dc.initial_position = Eigen::Vector3d(p[0], p[1], p[2]);

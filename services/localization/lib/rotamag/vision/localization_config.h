@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "rotamag/vision/camera_rig.h"
+#include "rotamag/camera/camera_rig.h"
 #include "rotamag/vision/localizer.h"
 
 namespace rotamag::vision {
@@ -19,7 +19,7 @@ struct VideoInput {
 struct LocalizationConfig {
   FrameSource source = FrameSource::kDds;
   std::string cameras_file;          // resolved path of the rig file
-  CameraRig rig;
+  camera::CameraRig rig;
   bool use_calibration_topic = true; // calibrations on rotamag/camera/calibration replace the file's
   std::vector<DeviceConfig> devices;
   LocalizerSettings settings;

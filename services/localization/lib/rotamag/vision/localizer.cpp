@@ -9,7 +9,7 @@ namespace rotamag::vision {
 
 namespace {
 
-bool sameGeometry(const DeviceGeometry& a, const DeviceGeometry& b) {
+bool sameGeometry(const camera::DeviceGeometry& a, const camera::DeviceGeometry& b) {
   return a.turns == b.turns && a.helix_radius == b.helix_radius && a.pitch == b.pitch &&
          a.filament_radius == b.filament_radius && a.head_radius == b.head_radius && a.head_offset == b.head_offset;
 }
@@ -34,8 +34,8 @@ void PoseGateSettings::validate() const {
   if (!std::isfinite(jump_margin) || jump_margin < 0) throw ConfigError("pose gates: jump_margin must be >= 0");
 }
 
-Localizer::Localizer(std::vector<CameraModel> cameras, std::vector<DeviceConfig> devices,
-                     const LocalizerSettings& settings, const RenderSettings& render)
+Localizer::Localizer(std::vector<camera::CameraModel> cameras, std::vector<DeviceConfig> devices,
+                     const LocalizerSettings& settings, const camera::RenderSettings& render)
     : cameras_(std::move(cameras)),
       devices_(std::move(devices)),
       settings_(settings),
@@ -152,13 +152,13 @@ void Localizer::buildRois(int64_t) {
     auto& rois = rois_[c];
     rois.clear();
     if (full || !camera_ok_[c]) continue;
-    const CameraModel& cam = cameras_[c];
+    const camera::CameraModel& cam = cameras_[c];
     const double f = 0.5 * (cam.fx() + cam.fy());
     for (const auto& t : tracker_.tracks()) {
       const Eigen::Vector3d p = t.position();
       const double depth = cam.toCamera(p).z();
       if (depth <= 0) continue;
-      const DeviceGeometry& g = devices_[t.device >= 0 ? t.device : 0].geometry;
+      const camera::DeviceGeometry& g = devices_[t.device >= 0 ? t.device : 0].geometry;
       const double sigma = std::sqrt(std::max(0.0, t.positionCovariance().trace()));
       const double r = f * (g.boundingRadius() + 3 * sigma) / depth + settings_.roi_margin_px;
       const cv::Point2d centre = cam.project(p);
@@ -184,11 +184,11 @@ void Localizer::buildRois(int64_t) {
 bool Localizer::leavesImage(int c, const Track& t) const {
   const double m = settings_.segmentation.border_margin_px;
   if (m < 0) return false;
-  const CameraModel& cam = cameras_[c];
+  const camera::CameraModel& cam = cameras_[c];
   const Eigen::Vector3d p = t.position();
   const double depth = cam.toCamera(p).z();
   if (depth <= 0) return true;
-  const DeviceGeometry& g = devices_[t.device >= 0 ? t.device : 0].geometry;
+  const camera::DeviceGeometry& g = devices_[t.device >= 0 ? t.device : 0].geometry;
   const double r = 0.5 * (cam.fx() + cam.fy()) * g.boundingRadius() / depth + m;
   const cv::Point2d q = cam.project(p);
   return q.x - r < 0 || q.y - r < 0 || q.x + r > cam.width - 1 || q.y + r > cam.height - 1;
@@ -202,7 +202,7 @@ void Localizer::associateTracks() {
     if (!camera_ok_[c]) continue;
     const auto& blobs = detectors_[c].blobs();
     if (blobs.empty()) continue;
-    const CameraModel& cam = cameras_[c];
+    const camera::CameraModel& cam = cameras_[c];
     candidates_.clear();
     for (size_t k = 0; k < tracks.size(); ++k) {
       const Track& t = tracks[k];

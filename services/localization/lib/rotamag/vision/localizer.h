@@ -17,10 +17,10 @@
 #include <opencv2/core.hpp>
 
 #include "rotamag/vision/blob_detector.h"
-#include "rotamag/vision/camera_rig.h"
+#include "rotamag/camera/camera_rig.h"
 #include "rotamag/vision/centroid_model.h"
 #include "rotamag/vision/device_estimator.h"
-#include "rotamag/vision/device_geometry.h"
+#include "rotamag/camera/device_geometry.h"
 #include "rotamag/vision/frame_check.h"
 #include "rotamag/vision/tracker.h"
 
@@ -55,7 +55,7 @@ struct LocalizerSettings {
 
 struct DeviceConfig {
   std::string device_id;
-  DeviceGeometry geometry;
+  camera::DeviceGeometry geometry;
   std::optional<Eigen::Vector3d> initial_position;
 };
 
@@ -94,8 +94,8 @@ class Localizer {
  public:
   // Calibrates one CentroidModel per device geometry (renders; ~0.1 s each). `render` should match how the
   // cameras image (blur); throws ConfigError on bad cameras or devices.
-  Localizer(std::vector<CameraModel> cameras, std::vector<DeviceConfig> devices, const LocalizerSettings& settings,
-            const RenderSettings& render = RenderSettings{});
+  Localizer(std::vector<camera::CameraModel> cameras, std::vector<DeviceConfig> devices,
+            const LocalizerSettings& settings, const camera::RenderSettings& render = camera::RenderSettings{});
 
   // One set of frames of the same exposure instant, frames[i] for camera i (missing ones: present = false).
   // Invalid frames are counted, described in issues() and skipped; the set is processed with the rest.
@@ -106,7 +106,7 @@ class Localizer {
   const std::vector<PoseEstimate>& poses() const { return poses_; }
   const std::vector<std::string>& issues() const { return issues_; }  // of the last process()
   const LocalizerCounters& counters() const { return counters_; }
-  const std::vector<CameraModel>& cameras() const { return cameras_; }
+  const std::vector<camera::CameraModel>& cameras() const { return cameras_; }
   const std::vector<DeviceConfig>& devices() const { return devices_; }
   const Tracker& tracker() const { return tracker_; }
   int cameraIndex(const std::string& camera_id) const;
@@ -121,7 +121,7 @@ class Localizer {
   void pairFreeBlobs();
   void writePoses(int64_t stamp_ns);
 
-  std::vector<CameraModel> cameras_;
+  std::vector<camera::CameraModel> cameras_;
   std::vector<DeviceConfig> devices_;
   LocalizerSettings settings_;
   std::vector<CentroidModel> models_;
