@@ -22,6 +22,9 @@ foreach(area_dir ${ROTAMAG_UNIT_AREAS})
   endif()
 endforeach()
 
+# Architecture checks (cmake -P scripts, nothing to build): tests/architecture/.
+add_subdirectory(architecture)
+
 # Integration tests (multi-process over DDS): tests/integration/CMakeLists.txt.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
   add_subdirectory(integration)
