@@ -1,7 +1,7 @@
 # cameras.yaml — the camera rig: which cameras, their calibration files, frame rate and exposure, and how the
 # plant simulator renders them (seed ch.2 sec.4.1: a lateral camera on the backlit 25 x 25 x 50 mm vial gives a
-# dark silhouette on a bright background). Read by rotamag::vision::loadCameraRig
-# (services/localization/lib/rotamag/vision/camera_rig.h); unknown keys are rejected.
+# dark silhouette on a bright background). Read by rotamag::camera::loadCameraRig
+# (common/camera/rotamag/camera/camera_rig.h); unknown keys are rejected.
 frame_rate: 30            # [frames/s]; simulated cameras render >= 120 frames/s on one core (docs/vision.md)
 
 cameras:

@@ -1,4 +1,4 @@
-# Camera calibration (OpenCV pinhole + k1 k2 p1 p2 k3), read by rotamag::vision::loadCameraCalibration.
+# Camera calibration (OpenCV pinhole + k1 k2 p1 p2 k3), read by rotamag::camera::loadCameraCalibration.
 # x_cam = rotation * x_world + translation; pixels [px], translation [m].
 # camera0: lateral view of the vial along +y (like the seed's camera, ch.2 sec.4.1), 250 mm from the centre,
 # f = 8000 px (~79 mm at 9.9 um pixels): 20 mm of workspace across 640 px, 31 um/px at the centre.

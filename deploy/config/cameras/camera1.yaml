@@ -1,4 +1,4 @@
-# Camera calibration (OpenCV pinhole + k1 k2 p1 p2 k3), read by rotamag::vision::loadCameraCalibration.
+# Camera calibration (OpenCV pinhole + k1 k2 p1 p2 k3), read by rotamag::camera::loadCameraCalibration.
 # x_cam = rotation * x_world + translation; pixels [px], translation [m].
 # camera1: the second, orthogonal lateral view along -x (stereo), 250 mm from the centre, f = 8000 px.
 camera_id: camera1
