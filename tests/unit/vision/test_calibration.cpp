@@ -12,7 +12,6 @@
 #include "rotamag/camera/camera_rig.h"
 
 using namespace rotamag::camera;
-using namespace rotamag::vision;
 
 TEST(VisionCalibration, RecoversIntrinsicsFromRenderedBoards) {
   const std::string dir = std::string(ROTAMAG_VISION_TEST_TMP) + "/calibration";
