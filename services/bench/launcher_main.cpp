@@ -89,6 +89,7 @@ int main(int argc, char** argv) {
   };
   // --device: the configuration becomes a copy in which the plant flies that device, and the planner's
   // calibration is recomputed from it (calibrate model, as a lab would for a new device).
+  std::string axis_calibration;  // --device: the planner calibration to complete with the axis response
   if (!device_file.empty() && !check_only) {
     try {
       fs::create_directories(out_abs);
@@ -104,6 +105,7 @@ int main(int argc, char** argv) {
         return 2;
       }
       vars["ROTAMAG_CONFIG"] = d.config_dir;
+      axis_calibration = d.calibration;
       note("device " + device_file + " flown as '" + d.device_id + "'; configuration copy " + d.config_dir +
            ", planner calibrated on it: " + d.calibration);
     } catch (const std::exception& e) {
@@ -155,6 +157,36 @@ int main(int argc, char** argv) {
       return 2;
     }
     note("plant viscosity x " + text(viscosity_scale) + " (the planner keeps the nominal model): " + vars["ROTAMAG_PLANT_CONFIG"]);
+  }
+
+  // --device, second calibration step (issue 8): the plant as flown and the drive alone, on the simulated clock,
+  // and `rotamag calibrate axis-response` against them; the planner derives its gains from the result.
+  if (!axis_calibration.empty()) {
+    const std::map<std::string, std::string> env = {{"ROTAMAG_DOMAIN_ID", std::to_string(domain)},
+                                                    {"ROTAMAG_CLOCK", "sim"},
+                                                    {"ROTAMAG_LOCKSTEP_WAIT", "coil-drive,rotamag-calibrate"}};
+    const std::string bin = vars["ROTAMAG_BIN"], cfg = vars["ROTAMAG_CONFIG"];
+    int code = 1;
+    try {
+      ChildProcess plant({"cal-plant", {bin + "/rotamag-plant-sim", "--config", vars["ROTAMAG_PLANT_CONFIG"]}, env}, output);
+      ChildProcess drive({"cal-drive", {bin + "/rotamag-coil-drive", "--config", cfg + "/drive.yaml", "--coils",
+                                        cfg + "/coils.yaml"}, env}, output);
+      ChildProcess cli({"calibrate", {bin + "/rotamag", "calibrate", "axis-response", "--calibration", axis_calibration},
+                        env}, output);
+      const std::optional<int> st = cli.wait(std::chrono::minutes(10));
+      code = st && WIFEXITED(*st) ? WEXITSTATUS(*st) : 1;
+      cli.stop(std::chrono::seconds(5));
+      drive.stop(std::chrono::seconds(5));
+      plant.stop(std::chrono::seconds(5));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "rotamag-bench: --device: axis response: %s\n", e.what());
+      return 2;
+    }
+    if (code != 0) {
+      std::fprintf(stderr, "rotamag-bench: --device: `rotamag calibrate axis-response` failed\n");
+      return 2;
+    }
+    note("axis response measured into " + axis_calibration + " (the planner's gains come from it)");
   }
 
   // Every child (and our own health reader) joins the fresh domain.

@@ -43,7 +43,7 @@ TEST(DeviceGains, ASlowAxisLowersTheGainToTheDampingBound) {
   EXPECT_TRUE(g.derived);
   EXPECT_NEAR(g.kp, 1.0 / (2 * tau), 1e-3);  // zeta = 1/sqrt(2): kp = 1 / (4 zeta^2 tau)
   EXPECT_NEAR(g.ki, cfg.closed_loop.ki * std::pow(g.kp / cfg.closed_loop.kp, 2), 1e-12);
-  EXPECT_NEAR(g.max_axis_rate, g.kp, 1e-12);
+  EXPECT_DOUBLE_EQ(g.max_axis_rate, cfg.limits.max_axis_rate);  // not bounded (tried: docs/physics.md)
   // A second-order loop with zeta = 0.707 overshoots a step by exp(-pi zeta / sqrt(1 - zeta^2)) = 4.3 %.
   EXPECT_NEAR(stepOvershoot(g.kp, tau), 0.0432, 0.003);
   // The configured gain on the same axis would ring: zeta = 1 / (2 sqrt(kp tau)) = 0.24, 46 % overshoot.

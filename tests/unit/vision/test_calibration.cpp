@@ -8,10 +8,10 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "rotamag/vision/camera_calibration.h"
-#include "rotamag/vision/camera_rig.h"
+#include "rotamag/camera/camera_calibration.h"
+#include "rotamag/camera/camera_rig.h"
 
-using namespace rotamag::vision;
+using namespace rotamag::camera;
 
 TEST(VisionCalibration, RecoversIntrinsicsFromRenderedBoards) {
   const std::string dir = std::string(ROTAMAG_VISION_TEST_TMP) + "/calibration";

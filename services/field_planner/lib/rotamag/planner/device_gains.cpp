@@ -25,9 +25,8 @@ DeviceGains deviceGains(const DeviceCalibration& c, const PathFollowerConfig& co
       g.ki = configured.ki * (kp_axis / configured.kp) * (kp_axis / configured.kp);
       g.derived = true;
     }
-    // An explicit calibration max_axis_rate still wins; else x~ turns no faster than the axis can follow with
-    // the damping asked for (the same bound, in rad/s).
-    if (!(c.max_axis_rate > 0)) g.max_axis_rate = std::min(g.max_axis_rate, kp_axis);
+    // The axis rate stays the configured one: bounding it to kp_axis (x~ no faster than the axis settles) was
+    // tried and lost the measured swimmer's hover at x1.15 (147 um vs 25 um unbounded; docs/physics.md).
     os << "axis time constant " << tau << " s at " << c.axis_response.omega << " rad/s -> kp <= " << kp_axis
        << " /s (zeta " << policy.damping << "); ";
   } else {

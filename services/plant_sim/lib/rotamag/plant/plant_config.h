@@ -72,7 +72,7 @@ struct PlantConfig {
   std::vector<DevicePlacement> devices;
   IntegrationConfig integration;
   PublishConfig publish;
-  // Camera rig the plant renders and publishes (cameras.yaml, read by rotamag::vision::loadCameraRig in the DDS
+  // Camera rig the plant renders and publishes (cameras.yaml, read by rotamag::camera::loadCameraRig in the DDS
   // adapter, which keeps this library free of OpenCV); resolved path, empty = no cameras.
   std::string cameras_file;
 };
