@@ -4,11 +4,10 @@
 // constant tau (rotamag calibrate axis-response), the position loop around it is
 //     p' = v,  v = model(x_h),  x_h -> x~ with lag tau:   L(s) = kp / (s (1 + tau s)),
 // whose closed loop s^2 tau + s + kp = 0 has damping zeta = 1 / (2 sqrt(kp tau)): kp = 1 / (4 zeta^2 tau).
-// The integral gain keeps the configured ratio to kp^2 (the same shape of the PI response, scaled in time), and
-// the axis rate stays the configured one (bounding it as well was tried and made things worse). Devices whose
-// calibration has
-// no axis response, and gains above the configured ones, keep the configured (planner.yaml) values: the
-// configuration is the ceiling, the device can only lower it. docs/physics.md "Gains from the device".
+// The integral gain keeps the configured ratio to kp^2 (the same shape of the PI response, scaled in time); the
+// axis rate stays the configured one (bounding it as well was tried and made things worse). Devices without an
+// axis response in their calibration, and gains above the configured ones, keep the configured (planner.yaml)
+// values: the configuration is the ceiling, the device can only lower it. docs/physics.md "Gains from the device".
 #include <string>
 
 #include "rotamag/config/device_calibration.h"
