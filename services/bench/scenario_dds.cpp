@@ -60,7 +60,7 @@ ScenarioNode::ScenarioNode(const std::string& device_id) : device_id_(device_id)
         PlannerSample s;
         s.t = timeOf(m.header().stamp_ns());
         if (s.t < 0) return;
-        s.mode = m.mode();
+        s.mode = static_cast<int>(m.mode());
         s.requested_velocity = v3(m.requested_velocity());
         s.commanded_velocity = v3(m.commanded_velocity());
         s.axis = v3(m.axis());
@@ -90,7 +90,7 @@ ScenarioNode::ScenarioNode(const std::string& device_id) : device_id_(device_id)
         DriveSample s;
         s.t = timeOf(m.header().stamp_ns());
         if (s.t < 0) return;
-        s.mode = m.mode();
+        s.mode = static_cast<int>(m.mode());
         s.axis = v3(m.axis());
         s.angular_velocity = m.angular_velocity();
         s.magnitude = m.magnitude();

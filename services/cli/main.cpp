@@ -119,7 +119,7 @@ int runStatus(double duration, int count) {
       std::cout << "planner " << id << "  " << kPlannerModes[std::min<int>(s.mode(), 3)] << "  v_cmd "
                 << vec(s.commanded_velocity(), 1e3) << " mm/s  axis " << vec(s.axis(), 1.0) << "  Omega " << s.omega()
                 << " rad/s" << (s.step_out_limited() ? " (step-out limited)" : "");
-      if (s.mode() == 2) {  // closed loop: the error the operator watches shrink
+      if (s.mode() == msg::PLANNER_POSITION) {  // closed loop: the error the operator watches shrink
         std::cout << "  |error| " << dds::fromMsg(s.position_error()).norm() * 1e6 << " um";
       }
       std::cout << "\n";

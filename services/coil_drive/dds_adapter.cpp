@@ -37,10 +37,18 @@ FieldSetpoint fromMsg(const msg::RotatingFieldSetpoint& m) {
   return sp;
 }
 
+// The drive core's modes are the IDL's DriveMode (idl/coil.idl), value for value.
+static_assert(static_cast<int>(DriveMode::kDisabled) == msg::DRIVE_DISABLED &&
+                  static_cast<int>(DriveMode::kIdle) == msg::DRIVE_IDLE &&
+                  static_cast<int>(DriveMode::kRunning) == msg::DRIVE_RUNNING &&
+                  static_cast<int>(DriveMode::kWatchdog) == msg::DRIVE_WATCHDOG &&
+                  static_cast<int>(DriveMode::kFault) == msg::DRIVE_FAULT,
+              "DriveMode (drive core) and msg::DriveMode (idl/coil.idl) differ");
+
 void toMsg(const DriveStatusData& s, msg::DriveStatus& out) {
   out.header().stamp_ns(dds::nowNs());
   out.header().frame_id("world");
-  out.mode(static_cast<uint8_t>(s.mode));
+  out.mode(static_cast<msg::DriveMode>(s.mode));
   dds::toMsg(s.axis, out.axis());
   out.angular_velocity(s.angular_velocity);
   out.magnitude(s.magnitude);

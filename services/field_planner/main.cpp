@@ -26,6 +26,13 @@ using dds::toMsg;
 using dds::fromMsg;
 
 // The DDS side of the planner's outputs: setpoints, status and health.
+// The planner library's modes are the IDL's PlannerMode (idl/device.idl), value for value.
+static_assert(static_cast<int>(PlannerMode::kIdle) == msg::PLANNER_IDLE &&
+                  static_cast<int>(PlannerMode::kVelocity) == msg::PLANNER_VELOCITY &&
+                  static_cast<int>(PlannerMode::kPosition) == msg::PLANNER_POSITION &&
+                  static_cast<int>(PlannerMode::kStopped) == msg::PLANNER_STOPPED,
+              "PlannerMode (planner library) and msg::PlannerMode (idl/device.idl) differ");
+
 class NodeSink : public PlannerSink {
  public:
   NodeSink(dds::Node& node, dds::Writer<msg::RotatingFieldSetpoint>& setpoints,
@@ -47,7 +54,7 @@ class NodeSink : public PlannerSink {
     const PlannerOutput& out = *r.output;
     msg::PlannerStatus st;
     st.device_id(*r.device_id);
-    st.mode(static_cast<uint8_t>(r.mode));
+    st.mode(static_cast<msg::PlannerMode>(r.mode));
     st.position_error(toMsg(r.position_error));
     st.requested_velocity(toMsg(out.requested_velocity));
     st.commanded_velocity(toMsg(out.commanded_velocity));

@@ -208,7 +208,7 @@ int runBench(const Options& opt, pid_t ping_child) {
     const auto until = Clock::now() + 1s;
     while (Clock::now() < until && !position_mode) {
       const auto st = stack.latestPlanner();
-      position_mode = st && st->mode() == 2;
+      position_mode = st && st->mode() == msg::PLANNER_POSITION;
       std::this_thread::sleep_for(20ms);
     }
   }

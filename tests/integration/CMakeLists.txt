@@ -38,7 +38,8 @@ if(TARGET rotamag-localization)
   target_link_libraries(integration_closed_loop PRIVATE rotamag_test_support GTest::gtest_main)
   add_dependencies(integration_closed_loop rotamag-plant-sim rotamag-coil-drive rotamag-field-planner rotamag-localization)
   foreach(t ClosedLoop.LocalizationMatchesGroundTruth ClosedLoop.ViscosityFifteenPercentHigh ClosedLoop.ViscosityFifteenPercentLow ClosedLoop.LocalizationLostStopsMotion
-            ClosedLoop.GoalWithoutHoldStopsOnArrival ClosedLoop.HalfSizeSwimmerViscosityLow)
+            ClosedLoop.GoalWithoutHoldStopsOnArrival ClosedLoop.HalfSizeSwimmerViscosityLow
+            ClosedLoop.MeasuredSwimmerViscosityHigh)
     rotamag_integration_test(integration_closed_loop ${t})
   endforeach()
 endif()

@@ -53,7 +53,8 @@ bool waitCoilsAtZero(BenchStack& s, double timeout) {
   return false;
 }
 
-void runClosedLoop(double viscosity_scale, const std::string& name, const std::string& device_file = "") {
+void runClosedLoop(double viscosity_scale, const std::string& name, const std::string& device_file = "",
+                   bool fly_uturn = true) {
   StackOptions o{name};
   o.plant_viscosity_scale = viscosity_scale;
   o.device_file = device_file;
@@ -89,6 +90,7 @@ void runClosedLoop(double viscosity_scale, const std::string& name, const std::s
     EXPECT_LT(std::abs(r.speed / speed - 1), 0.03) << "side " << i;
   }
 
+  if (!fly_uturn) return;
   // The U-turn of seed fig.8: 2 mm along +x, a half circle of radius 1 mm, 2 mm back along -x, constant speed.
   const Vec3 q0 = positionNow(s);
   std::vector<std::pair<Vec3, double>> uturn;
@@ -157,17 +159,19 @@ TEST(ClosedLoop, LocalizationMatchesGroundTruth) {
 
 TEST(ClosedLoop, ViscosityFifteenPercentHigh) { runClosedLoop(1.15, "closed_loop_high"); }
 TEST(ClosedLoop, ViscosityFifteenPercentLow) { runClosedLoop(0.85, "closed_loop_low"); }
-// Issue 8: the swimmer family, each calibrated against the plant (calibrate model) with the same gains.
-// The measured swimmer does NOT meet the bounds yet (hold 80 um, square cross-track up to 0.5 mm at x1.15;
-// docs/decisions.md, "Field through zero rotation"): disabled until the gains come from the device's measured
-// axis response. Run it with --gtest_also_run_disabled_tests --gtest_filter='*MeasuredSwimmer*'.
-TEST(ClosedLoop, DISABLED_MeasuredSwimmerViscosityHigh) {
-  runClosedLoop(1.15, "closed_loop_measured_high", "devices/swimmer_measured.yaml");
+// Issue 8: the swimmer family, each calibrated against the plant (calibrate model, then calibrate axis-response)
+// and flown with the gains its axis response gives (docs/physics.md "Gains from the device"). The suite's subset:
+// the measured swimmer at x1.15 and the half-size one at x0.85, hover and square (the U-turn is in the matrix).
+TEST(ClosedLoop, MeasuredSwimmerViscosityHigh) {
+  runClosedLoop(1.15, "closed_loop_measured_high", "devices/swimmer_measured.yaml", false);
 }
-TEST(ClosedLoop, HalfSizeSwimmerViscosityLow) { runClosedLoop(0.85, "closed_loop_half_low", "devices/swimmer_half.yaml"); }
+TEST(ClosedLoop, HalfSizeSwimmerViscosityLow) {
+  runClosedLoop(0.85, "closed_loop_half_low", "devices/swimmer_half.yaml", false);
+}
 
 // The full matrix of issue 8, a bench rather than a suite test (~20 min): every swimmer of the family at plant
-// viscosity x0.85, x1.0 and x1.15, hover, the 3 mm square and the fig.8 U-turn, the same planner gains.
+// viscosity x0.85, x1.0 and x1.15, hover, the 3 mm square and the fig.8 U-turn, each with its own gains (from
+// its measured axis response; the same planner.yaml).
 //   build/tests/integration/integration_closed_loop --gtest_also_run_disabled_tests \
 //       --gtest_filter='ClosedLoop.DISABLED_FamilyMatrix' | grep '^\[family'
 // Results: docs/decisions.md, "Field through zero rotation".
@@ -211,7 +215,7 @@ TEST(ClosedLoop, LocalizationLostStopsMotion) {
   EXPECT_TRUE(waitCoilsAtZero(s, 8.0)) << "coils not at zero after localization loss\n" << s.logs();
   auto st = s.latestPlanner();
   ASSERT_TRUE(st.has_value());
-  EXPECT_EQ(st->mode(), 3) << "planner should report stopped";
+  EXPECT_EQ(st->mode(), msg::PLANNER_STOPPED) << "planner should report stopped";
   bool reported = false;
   for (const auto& h : s.healthOf("field-planner"))
     reported = reported || h.last_error().to_string().find("localization lost") != std::string::npos;
@@ -240,8 +244,8 @@ TEST(ClosedLoop, GoalWithoutHoldStopsOnArrival) {
   const double t0 = s.now();
   while (s.now() - t0 < 40.0 && !stopped) {
     const auto st = s.latestPlanner();
-    moving = moving || (st && st->mode() == 2);
-    if (moving && st && st->mode() == 3) {
+    moving = moving || (st && st->mode() == msg::PLANNER_POSITION);
+    if (moving && st && st->mode() == msg::PLANNER_STOPPED) {
       stopped = true;
       distance_at_stop = (positionNow(s) - goal).norm();
     }

@@ -190,7 +190,7 @@ TEST(HelmholtzBench, PlannerKilledDriveRampsToZero) {
   EXPECT_LT(currentEnvelope(s, 1.0), 0.02);
   auto d = s.latestDrive();
   ASSERT_TRUE(d.has_value());
-  EXPECT_EQ(d->mode(), 3) << "drive mode should be watchdog";
+  EXPECT_EQ(d->mode(), msg::DRIVE_WATCHDOG) << "drive mode should be watchdog";
 }
 
 // A NaN or absurd setpoint is rejected, reported on the health topic, and the currents do not change.

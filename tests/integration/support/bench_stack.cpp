@@ -369,7 +369,7 @@ void sendPathAccepted(BenchStack& s, const std::vector<std::pair<Vec3, double>>&
     const double t0 = s.now();
     while (s.now() - t0 < 1.0) {
       auto st = s.latestPlanner();
-      if (st && st->mode() == 2) return;
+      if (st && st->mode() == msg::PLANNER_POSITION) return;
       s.advance(0.02);
     }
   }

@@ -177,7 +177,7 @@ TEST_F(NodeTest, HealthCarriesCountersAndLastError) {
     }
   }
   EXPECT_EQ(h.pid(), static_cast<uint32_t>(::getpid()));
-  EXPECT_EQ(h.state(), static_cast<uint8_t>(HealthState::kOk));
+  EXPECT_EQ(h.state(), rotamag::msg::HEALTH_OK);
   EXPECT_EQ(h.last_error().to_string(), "coil x over current limit");
   ASSERT_GE(h.counters().size(), 2u);
   // Sorted by name: alpha before zeta.

@@ -551,6 +551,13 @@ void Node::reportError(const std::string& message) {
   impl_->health_cv.notify_all();
 }
 
+static_assert(static_cast<int>(HealthState::kStarting) == rotamag::msg::HEALTH_STARTING &&
+                  static_cast<int>(HealthState::kOk) == rotamag::msg::HEALTH_OK &&
+                  static_cast<int>(HealthState::kDegraded) == rotamag::msg::HEALTH_DEGRADED &&
+                  static_cast<int>(HealthState::kError) == rotamag::msg::HEALTH_ERROR &&
+                  static_cast<int>(HealthState::kStopping) == rotamag::msg::HEALTH_STOPPING,
+              "HealthState (node.h) and msg::HealthState (idl/health.idl) differ");
+
 void Node::publishHealthNow() {
   std::lock_guard<std::mutex> write_lock(impl_->health_write_mutex);
   if (!impl_->health_writer) return;
@@ -558,7 +565,7 @@ void Node::publishHealthNow() {
   {
     std::lock_guard<std::mutex> lock(impl_->health_mutex);
     h.header().stamp_ns(0);  // Writer::write stamps it
-    h.state(static_cast<uint8_t>(impl_->state));
+    h.state(static_cast<rotamag::msg::HealthState>(impl_->state));
     h.error_count(impl_->error_count);
     h.last_error(bounded(impl_->last_error, kLastErrorBound));
     auto& out = h.counters();
