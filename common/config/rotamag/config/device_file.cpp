@@ -90,6 +90,35 @@ void readHelicalSwimmer(const YamlReader& y, const YAML::Node& root, DeviceDescr
   }
 }
 
+// type: rolling_sphere (seed ch.4 fig.4(c)): a sphere with the magnet at its centre.
+void readRollingSphere(const YamlReader& y, const YAML::Node& root, DeviceDescription& s) {
+  y.onlyKeys(root, "", {"type", "device_id", "sphere", "magnet", "mass", "density", "drag"});
+  s.device_id = y.requiredNonEmptyString(root, "", "device_id");
+  const YAML::Node sphere = y.require(root, "", "sphere");
+  y.requireMap(sphere, "sphere");
+  y.onlyKeys(sphere, "sphere", {"radius"});
+  s.sphere_radius = y.requiredPositive(sphere, "sphere", "radius");
+  s.volume = 4.0 / 3.0 * kPi * s.sphere_radius * s.sphere_radius * s.sphere_radius;
+  readMagnet(y, y.require(root, "", "magnet"), s);
+  // The whole body (shell + magnet): its mass, or its mean density.
+  if (y.has(root, "mass") == y.has(root, "density"))
+    y.fail(root, "mass", "give either 'mass' [kg] or 'density' [kg/m^3] (mean density of the sphere), not both");
+  s.mass = y.has(root, "mass") ? y.requiredPositive(root, "", "mass")
+                               : y.requiredPositive(root, "", "density") * s.volume;
+  // Stokes drag multipliers for the nearby floor (Goldman-Cox-Brenner grow as ln(r / gap)); default 1 = unbounded.
+  if (y.has(root, "drag")) {
+    const YAML::Node drag = root["drag"];
+    y.requireMap(drag, "drag");
+    y.onlyKeys(drag, "drag", {"translation_factor", "rotation_factor"});
+    s.translation_drag_factor = y.positive(drag, "drag", "translation_factor", 1.0);
+    s.rotation_drag_factor = y.positive(drag, "drag", "rotation_factor", 1.0);
+  }
+  // Unused helix/head entries: none (head radius 0), so nothing helical is reported for a sphere.
+  s.turns = 0.0;
+  s.head_radius = 0.0;
+  s.head_offset = 0.0;
+}
+
 }  // namespace
 
 DeviceDescription loadDeviceFile(const std::string& path) {
@@ -104,6 +133,9 @@ DeviceDescription loadDeviceFile(const std::string& path) {
   switch (s.type) {
     case DeviceType::kHelicalSwimmer:
       readHelicalSwimmer(y, root, s);
+      break;
+    case DeviceType::kRollingSphere:
+      readRollingSphere(y, root, s);
       break;
   }
   validate(s);

@@ -9,7 +9,7 @@
 // and step-out limits are the planner's (planner.yaml).
 //
 // File layout (type helical_swimmer, seed ch.2 fig.2 and sec.4.2-4.3):
-//   type: helical_swimmer                  optional, the default; the only registered device type so far
+//   type: helical_swimmer                  optional, the default (rolling_sphere below)
 //   device_id: swimmer1                    1..31 characters (IDL string<32>)
 //   helix: {turns, radius, pitch, filament_radius}
 //   head: {radius, offset}                 optional (no head: radius 0)
@@ -17,6 +17,12 @@
 //   mass, volume, center_of_mass_offset (optional, 0)
 //   resistance_model: rft | measured       optional, rft
 //   measured: {a11, a22, b11, viscosity}   optional (defaults: the seed's sec.4.3 values)
+//
+// type rolling_sphere (seed ch.4 fig.4(c)):
+//   device_id, magnet (as above, at the centre)
+//   sphere: {radius}                       volume = 4/3 pi r^3
+//   mass [kg] or density [kg/m^3]          exactly one (the whole body)
+//   drag: {translation_factor, rotation_factor}   optional, 1 = Stokes in an unbounded fluid
 #include <string>
 #include <vector>
 

@@ -9,8 +9,9 @@
 namespace rotamag {
 
 // The `type:` of a device file; its file spelling and its model factory are in rotamag/device/device_types.h.
-// Room for the rolling sphere/cylinder, threaded capsule (ch.3, ch.4) and soft-magnetic body (ch.5).
-enum class DeviceType { kHelicalSwimmer };
+// kRollingSphere: the spherical rolling device of seed ch.4 (fig.4(c)). Room for the rolling cylinder, threaded
+// capsule (ch.3, ch.4) and soft-magnetic body (ch.5).
+enum class DeviceType { kHelicalSwimmer, kRollingSphere };
 
 enum class ResistanceModel { kRft, kMeasured };
 
@@ -44,6 +45,12 @@ struct DeviceDescription {
   double com_offset = 0.0;         // centre of mass less buoyancy along x_h from O_h [m] (weight acts there)
   ResistanceModel resistance_model = ResistanceModel::kRft;
   MeasuredResistance measured;     // used when resistance_model = measured
+  // type rolling_sphere (the helix/head/resistance entries above are unused): a sphere of this radius with the
+  // magnet (dipole_direction, moment) at its centre, body origin = centre; mass, volume as above (the reader sets
+  // volume = 4/3 pi r^3). Stokes drag 6 pi eta r and 8 pi eta r^3 times these factors (>= 1 near a wall).
+  double sphere_radius = 0.0;             // [m]
+  double translation_drag_factor = 1.0;   // [-]
+  double rotation_drag_factor = 1.0;      // [-]
 };
 
 // The checks a device file is held to, for descriptions from a file or built in code (tests, benches); throws

@@ -48,6 +48,22 @@ struct FieldRotation {
   bool axis_arbitrary = false;   // any axis works (e.g. the swimmer at v = d22 f): omega is what matters
 };
 
+// A plane the device may rest on (the plant's optional floor): free space is n . (x - point) >= 0.
+struct SupportPlane {
+  bool present = false;
+  Vec3 point = Vec3::Zero();      // a point of the plane, world [m]
+  Vec3 normal = Vec3::UnitZ();    // unit, pointing into the free space
+};
+
+// The non-fluidic loads on a device at its present pose, world frame: the plant sums magnetic force, magnetic
+// couple and net weight; the torque is about the body origin.
+struct BodyLoads {
+  Mat3 R = Mat3::Identity();      // world_R_body
+  Vec3 position = Vec3::Zero();   // body origin, world [m]
+  Vec3 force = Vec3::Zero();      // [N]
+  Vec3 torque = Vec3::Zero();     // about the body origin [N m]
+};
+
 // How the cameras see the device: the silhouette of a helix (possibly of zero turns) with a spherical head, in the
 // body frame. Today's consumer (the localization's device geometry) reads the same numbers from the description.
 struct CameraAppearance {
@@ -73,6 +89,25 @@ class DeviceModel {
   // Field rotation giving `velocity` [m/s] (world) at steady state, under this model's own net weight.
   virtual FieldRotation fieldRotationFor(const Vec3& velocity) const = 0;
   virtual CameraAppearance appearance() const = 0;
+
+  // [v; omega] of the body origin in the BODY frame under `loads` (low Reynolds number: no inertia). Default: the
+  // free 6-DOF mobility of dynamics() (seed ch.2 eq 35 inverted), which ignores `support`; a type with a contact
+  // model (rolling_sphere) overrides it. No allocation.
+  virtual Vec6 bodyTwist(const BodyLoads& loads, const SupportPlane& support) const {
+    (void)support;
+    Vec6 wrench_b;
+    wrench_b.head<3>().noalias() = loads.R.transpose() * loads.force;
+    wrench_b.tail<3>().noalias() = loads.R.transpose() * loads.torque;
+    Vec6 twist_b;
+    twist_b.noalias() = dynamics().mobility6 * wrench_b;
+    return twist_b;
+  }
+  // True when `support` holds the device (the contact branch of bodyTwist); false for types without contact.
+  virtual bool onSupport(const BodyLoads& loads, const SupportPlane& support) const {
+    (void)loads;
+    (void)support;
+    return false;
+  }
 };
 
 }  // namespace rotamag::device

@@ -2,6 +2,7 @@
 #include "rotamag/device/device_types.h"
 
 #include "rotamag/device/helical_swimmer.h"
+#include "rotamag/device/rolling_sphere.h"
 #include "rotamag/util/config_error.h"
 
 namespace rotamag::device {
@@ -11,9 +12,14 @@ std::unique_ptr<DeviceModel> makeHelicalSwimmer(const DeviceDescription& d, cons
   return std::make_unique<HelicalSwimmerModel>(HelicalSwimmerModel::make(d, env.fluid, env.gravity));
 }
 
+std::unique_ptr<DeviceModel> makeRollingSphere(const DeviceDescription& d, const DeviceEnvironment& env) {
+  return std::make_unique<RollingSphereModel>(RollingSphereModel::make(d, env.fluid, env.gravity));
+}
+
 // Every device type a file may name.
 const DeviceTypeEntry kRegistry[] = {
     {"helical_swimmer", DeviceType::kHelicalSwimmer, &makeHelicalSwimmer},
+    {"rolling_sphere", DeviceType::kRollingSphere, &makeRollingSphere},
 };
 
 }  // namespace
