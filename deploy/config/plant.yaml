@@ -16,7 +16,8 @@ amplifier:                # AMC S16A8 current-mode servo; current and voltage li
   peak_time: 2.0                 # [s] at peak current before the i^2 t foldback to the continuous current
 
 # Optional: the field sources the plant sums (default: the coils alone). A rotating_dipole is an actuator magnet
-# (seed ch.4) at a fixed pose and spin angle; docs/plant.md "Field, torque and force".
+# (seed ch.4) at a fixed pose and spin angle; with `commanded: true` (at most one) it follows
+# rotamag/magnet/command from that pose (docs/plant.md "Field, torque and force", "The magnet").
 # field_sources:
 #   - type: coils
 #   - type: rotating_dipole
@@ -24,6 +25,10 @@ amplifier:                # AMC S16A8 current-mode servo; current and voltage li
 #     moment_direction: [0, 0, 1]
 #     spin_axis: [1, 0, 0]
 #     position: [0, 0, 0.1]
+#     commanded: false
+#
+# Optional: a horizontal floor z = height [m] that rolling devices rest on (the swimmer ignores it).
+# floor: {height: 0.0}
 
 devices:
   - file: devices/swimmer.yaml

@@ -1,4 +1,4 @@
-// rotamag-plant-sim: the simulated physical world (amplifiers, Helmholtz coils, swimmers) on DDS.
+// rotamag-plant-sim: the simulated physical world (amplifiers, Helmholtz coils, actuator magnet, devices) on DDS.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
@@ -16,7 +16,8 @@
 #include "rotamag/plant/plant_report.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"rotamag plant simulator: amplifiers, Helmholtz coils and helical swimmers (seed ch.2)"};
+  CLI::App app{"rotamag plant simulator: amplifiers, Helmholtz coils, actuator magnet; helical swimmers and rolling "
+               "spheres (seed ch.2, ch.4)"};
   std::string config_file = rotamag::configPath("plant.yaml");
   rotamag::plant::PlantRunOptions options;
   app.add_option("--config", config_file, "plant configuration file")->capture_default_str();

@@ -17,6 +17,7 @@
 #include "rotamag/dds/sim_clock.h"
 #include "rotamag/msg/coilPubSubTypes.h"
 #include "rotamag/msg/devicePubSubTypes.h"
+#include "rotamag/msg/magnetPubSubTypes.h"
 
 namespace rotamag::plant {
 namespace {
@@ -70,10 +71,90 @@ PlantDdsService::PlantDdsService(const PlantModel& model, dds::Node& node, Camer
       [this](const msg::CoilCommand& c, const eprosima::fastdds::dds::SampleInfo&) { onCommand(c); });
   state_msg_.header().frame_id("world");
   truth_msg_.header().frame_id("world");
+  if (sim_.hasCommandedMagnet()) {
+    // The actuator magnet follows the actuator-motor drive's commands (docs/plant.md "Magnet").
+    magnet_writer_ = node_.makeWriter<msg::MagnetStatePubSubType>(dds::topic::kMagnetState, "stream");
+    magnet_reader_ = node_.makeReader<msg::MagnetCommandPubSubType>(
+        dds::topic::kMagnetCommand, "stream",
+        [this](const msg::MagnetCommand& c, const eprosima::fastdds::dds::SampleInfo&) { onMagnetCommand(c); });
+    magnet_msg_.header().frame_id("world");
+    const double step = model_.config().integration.step;
+    magnet_publish_every_ =
+        std::max(1, static_cast<int>(std::lround(1.0 / (step * model_.config().publish.magnet_state_rate))));
+  }
 }
 
 PlantDdsService::~PlantDdsService() {
   command_reader_.reset();  // no callback into pending_ / mutex_ (declared after the reader) while they go away
+  magnet_reader_.reset();
+}
+
+std::string PlantDdsService::validateMagnetCommand(const msg::MagnetCommand& c) {
+  const auto& p = c.position();
+  const auto& q = c.orientation();
+  if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) return "non-finite position";
+  if (!std::isfinite(q.w()) || !std::isfinite(q.x()) || !std::isfinite(q.y()) || !std::isfinite(q.z()))
+    return "non-finite orientation";
+  const double n = std::sqrt(q.w() * q.w() + q.x() * q.x() + q.y() * q.y() + q.z() * q.z());
+  if (std::abs(n - 1.0) > 1e-3) {
+    std::ostringstream why;
+    why << "orientation is not a unit quaternion (|q| = " << n << ")";
+    return why.str();
+  }
+  if (!std::isfinite(c.spin_angle()) || !std::isfinite(c.spin_rate())) return "non-finite spin angle or rate";
+  return {};
+}
+
+void PlantDdsService::rejected(const char* what, uint64_t seq, const std::string& why) {
+  bool report = false;
+  uint64_t suppressed = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const int64_t now = dds::nowNs();
+    if (now - last_error_report_ns_ >= kErrorReportIntervalNs) {
+      report = true;
+      suppressed = suppressed_errors_;
+      suppressed_errors_ = 0;
+      last_error_report_ns_ = now;
+    } else {
+      ++suppressed_errors_;
+    }
+  }
+  if (report) {
+    std::string text = std::string("rejected ") + what + " seq " + std::to_string(seq) + ": " + why;
+    if (suppressed > 0) text += " (+" + std::to_string(suppressed) + " more rejected since the last report)";
+    node_.reportError(text);
+  }
+}
+
+void PlantDdsService::onMagnetCommand(const msg::MagnetCommand& c) {
+  const std::string why = validateMagnetCommand(c);
+  if (!why.empty()) {
+    node_.count("magnet_commands_rejected");
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      magnet_rejected_ = true;
+    }
+    rejected("magnet command", c.header().seq(), why);
+    return;
+  }
+  PendingMagnet m;
+  m.position = Vec3(c.position().x(), c.position().y(), c.position().z());
+  m.orientation = Quat(c.orientation().w(), c.orientation().x(), c.orientation().y(), c.orientation().z());
+  m.spin_angle = c.spin_angle();
+  m.spin_rate = c.spin_rate();
+  m.enabled = c.enabled();
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (queue_by_stamp_) {
+    queued_magnet_.emplace_back(c.header().stamp_ns(), m);  // applied at its own model instant
+    return;
+  }
+  pending_magnet_ = m;  // latest sample wins
+}
+
+void PlantDdsService::applyMagnet(const PendingMagnet& m) {
+  sim_.setMagnetCommand(m.position, m.orientation, m.spin_angle, m.spin_rate, m.enabled);
+  node_.count("magnet_commands_applied");
 }
 
 std::string PlantDdsService::validateCommand(const PlantModel& model, const msg::CoilCommand& c) {
@@ -103,25 +184,7 @@ void PlantDdsService::onCommand(const msg::CoilCommand& c) {
   const std::string why = validateCommand(model_, c);
   if (!why.empty()) {
     node_.count("commands_rejected");
-    bool report = false;
-    uint64_t suppressed = 0;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      const int64_t now = dds::nowNs();
-      if (now - last_error_report_ns_ >= kErrorReportIntervalNs) {
-        report = true;
-        suppressed = suppressed_errors_;
-        suppressed_errors_ = 0;
-        last_error_report_ns_ = now;
-      } else {
-        ++suppressed_errors_;
-      }
-    }
-    if (report) {
-      std::string text = "rejected coil command seq " + std::to_string(c.header().seq()) + ": " + why;
-      if (suppressed > 0) text += " (+" + std::to_string(suppressed) + " more rejected since the last report)";
-      node_.reportError(text);
-    }
+    rejected("coil command", c.header().seq(), why);
     return;
   }
   PendingCommand p;
@@ -140,10 +203,13 @@ void PlantDdsService::onCommand(const msg::CoilCommand& c) {
 
 void PlantDdsService::applyPending() {
   std::optional<PendingCommand> p;
+  std::optional<PendingMagnet> m;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     p.swap(pending_);
+    m.swap(pending_magnet_);
   }
+  if (m) applyMagnet(*m);
   if (!p) return;
   // The command applies from the present model time: i_ref = current + rate (t - t_now), for <= 5 ms.
   sim_.setCommand(p->current, p->rate, p->enabled);
@@ -152,6 +218,7 @@ void PlantDdsService::applyPending() {
 
 void PlantDdsService::applyQueued(int64_t stamp_ns) {
   std::optional<PendingCommand> p;
+  std::optional<PendingMagnet> m;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     std::size_t used = 0;
@@ -161,7 +228,15 @@ void PlantDdsService::applyQueued(int64_t stamp_ns) {
         used = i + 1;
       }
     queued_.erase(queued_.begin(), queued_.begin() + static_cast<std::ptrdiff_t>(used));
+    used = 0;
+    for (std::size_t i = 0; i < queued_magnet_.size(); ++i)
+      if (queued_magnet_[i].first <= stamp_ns) {
+        m = queued_magnet_[i].second;  // the same for the motor drive's commands
+        used = i + 1;
+      }
+    queued_magnet_.erase(queued_magnet_.begin(), queued_magnet_.begin() + static_cast<std::ptrdiff_t>(used));
   }
+  if (m) applyMagnet(*m);
   if (!p) return;
   sim_.setCommand(p->current, p->rate, p->enabled);
   node_.count("commands_applied");
@@ -204,8 +279,39 @@ void PlantDdsService::publishTruth() {
   }
 }
 
+void PlantDdsService::publishMagnet() {
+  if (!magnet_writer_) return;
+  const double t = sim_.time();
+  const MagnetSnapshot m = sim_.magnet();
+  uint32_t flags = magnet_flags_;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (magnet_rejected_) flags |= kMagnetCommandRejected;
+    magnet_rejected_ = false;
+  }
+  if (!sim_.magnetInput().enabled) flags |= kMagnetDisabled;
+  if (m.stale) flags |= kMagnetCommandStale;
+  magnet_flags_ = 0;
+  magnet_msg_.header().stamp_ns(clock_.stampNs(t));
+  toMsg(m.state.position, magnet_msg_.position());
+  magnet_msg_.orientation().w(m.state.orientation.w());
+  magnet_msg_.orientation().x(m.state.orientation.x());
+  magnet_msg_.orientation().y(m.state.orientation.y());
+  magnet_msg_.orientation().z(m.state.orientation.z());
+  magnet_msg_.spin_angle(m.state.spin_angle);
+  magnet_msg_.spin_rate(m.spin_rate);
+  toMsg(sim_.magnetMoment(), magnet_msg_.dipole_moment());
+  magnet_msg_.fault_flags(flags);
+  magnet_writer_->write(magnet_msg_);
+}
+
 void PlantDdsService::stepAndPublish(long tick, int publish_every, bool await_cameras) {
   sim_.step();
+  if (magnet_writer_) {
+    if (sim_.magnet().stale) magnet_flags_ |= kMagnetCommandStale;  // between samples too
+    if (!sim_.magnetInput().enabled) magnet_flags_ |= kMagnetDisabled;
+    if (tick % magnet_publish_every_ == 0) publishMagnet();
+  }
   const bool frame_instant = cameras_ != nullptr && cameras_->onStep(tick, sim_, clock_.stampNs(sim_.time()));
   if (frame_instant && await_cameras) cameras_->waitIdle();
   if (tick % publish_every == 0) {
@@ -242,6 +348,7 @@ int PlantDdsService::run(const PlantRunOptions& options) {
   const int64_t wall_start = deadline;
   clock_.start(rotamag::wallNs(), sim_.time());
   publish();  // the initial state, so late joiners see the plant at once
+  publishMagnet();
   if (cameras_) cameras_->onStep(0, sim_, clock_.stampNs(sim_.time()));  // frame 0: the initial state
   long tick = 0;
   uint64_t overruns = 0;
@@ -273,6 +380,7 @@ int PlantDdsService::run(const PlantRunOptions& options) {
     exit_code = failed(e);
   }
   publish();
+  publishMagnet();
   const double wall = (monotonicNs() - wall_start) * 1e-9;
   const SimulatorStats& st = sim_.stats();
   spdlog::info("plant: stopped at t = {:.3f} s after {:.3f} s wall ({:.1f}x real time), {} overruns, "
@@ -298,12 +406,14 @@ int PlantDdsService::runLockstep(const PlantRunOptions& options) {
     std::lock_guard<std::mutex> lock(mutex_);
     queue_by_stamp_ = true;
     queued_.reserve(256);
+    queued_magnet_.reserve(256);
   }
   dds::SimClockMaster master(node_, dds::SimClockMaster::Options{options.lockstep_wait, options.lockstep_hold,
                                                                  options.lockstep_drop_after});
   node_.setState(dds::HealthState::kOk);
   clock_.start(rotamag::wallNs(), sim_.time());  // the stamp axis: model time 0 at the wall time of the start
   publish();
+  publishMagnet();
   if (cameras_) {
     cameras_->onStep(0, sim_, clock_.stampNs(sim_.time()));
     cameras_->waitIdle();
@@ -336,6 +446,7 @@ int PlantDdsService::runLockstep(const PlantRunOptions& options) {
     exit_code = failed(e);
   }
   publish();
+  publishMagnet();
   const double wall = (monotonicNs() - wall_start) * 1e-9;
   const SimulatorStats& st = sim_.stats();
   spdlog::info("plant: stopped at t = {:.3f} s after {:.3f} s wall ({:.2f} simulated s per wall s), {} ticks, "

@@ -1,8 +1,10 @@
 #pragma once
 // DDS adapter of the plant simulator: the topics real amplifiers and a real swimmer would have.
 //   in : rotamag/coil/command        (stream) latest sample wins; invalid samples rejected and counted
+//        rotamag/magnet/command      (stream) the same, only with a commanded rotating_dipole (plant.yaml)
 //   out: rotamag/coil/state          (stream) at publish.state_rate
 //        rotamag/device/ground_truth (stream) one sample per device per publish tick and per camera frame instant
+//        rotamag/magnet/state        (stream) at publish.magnet_state_rate, only with a commanded rotating_dipole
 //        rotamag/camera/*            (CameraPublisher, optional) frames and calibrations
 //        rotamag/health              (via Node) counters: commands_applied, commands_rejected, overruns, ...
 // Every output of model time t is stamped ModelClock::stampNs(t), so a camera frame and the ground truth of the
@@ -18,6 +20,7 @@
 #include "rotamag/dds/node.h"
 #include "rotamag/msg/coil.h"
 #include "rotamag/msg/device.h"
+#include "rotamag/msg/magnet.h"
 #include "rotamag/plant/model_clock.h"
 #include "rotamag/plant/plant_simulator.h"
 
@@ -51,6 +54,9 @@ class PlantDdsService {
   // Why a command is rejected ("" = valid): non-finite values, |current| above the channel's peak current,
   // |rate| above ten times what the amplifier could slew into its coil (10 V_supply / L).
   static std::string validateCommand(const PlantModel& model, const msg::CoilCommand& command);
+  // Why a magnet command is rejected ("" = valid): non-finite values, an orientation that is not a unit quaternion
+  // (| |q| - 1 | > 1e-3). Motion limits are the actuator-motor drive's.
+  static std::string validateMagnetCommand(const msg::MagnetCommand& command);
 
  private:
   struct PendingCommand {
@@ -59,7 +65,18 @@ class PlantDdsService {
     bool enabled = false;
   };
 
+  struct PendingMagnet {
+    Vec3 position = Vec3::Zero();
+    Quat orientation = Quat::Identity();
+    double spin_angle = 0.0;
+    double spin_rate = 0.0;
+    bool enabled = false;
+  };
+
   void onCommand(const msg::CoilCommand& command);  // DDS thread
+  void onMagnetCommand(const msg::MagnetCommand& command);  // DDS thread
+  void rejected(const char* what, uint64_t seq, const std::string& why);  // count, rate-limited report
+  void applyMagnet(const PendingMagnet& m);
   void applyPending();
   void applyQueued(int64_t stamp_ns);  // simulated clock: the latest queued command stamped at or before stamp_ns
   // One integration step to model tick `tick`, then its outputs: a camera frame at frame instants (awaited when
@@ -68,6 +85,7 @@ class PlantDdsService {
   int failed(const std::exception& e);  // reports a model failure; the exit code
   void publish();       // coil state and ground truth
   void publishTruth();  // ground truth only
+  void publishMagnet();  // magnet state (with a commanded magnet)
 
   const PlantModel& model_;
   dds::Node& node_;
@@ -77,13 +95,21 @@ class PlantDdsService {
   std::unique_ptr<dds::Writer<msg::CoilState>> state_writer_;
   std::unique_ptr<dds::Writer<msg::DeviceState>> truth_writer_;
   std::unique_ptr<dds::Reader<msg::CoilCommand>> command_reader_;
+  std::unique_ptr<dds::Writer<msg::MagnetState>> magnet_writer_;
+  std::unique_ptr<dds::Reader<msg::MagnetCommand>> magnet_reader_;
   msg::CoilState state_msg_;
   msg::DeviceState truth_msg_;
+  msg::MagnetState magnet_msg_;
+  int magnet_publish_every_ = 1;  // steps per magnet-state sample
+  uint32_t magnet_flags_ = 0;     // OR since the last magnet-state sample (integration thread)
 
   std::mutex mutex_;                       // guards pending_ and the error rate limiter
   std::optional<PendingCommand> pending_;
   bool queue_by_stamp_ = false;                                // simulated clock
   std::vector<std::pair<int64_t, PendingCommand>> queued_;     // (stamp, command) in arrival order
+  std::optional<PendingMagnet> pending_magnet_;
+  std::vector<std::pair<int64_t, PendingMagnet>> queued_magnet_;
+  bool magnet_rejected_ = false;                               // since the last magnet-state sample
   int64_t last_error_report_ns_ = 0;
   uint64_t suppressed_errors_ = 0;
 };

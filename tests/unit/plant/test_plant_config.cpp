@@ -122,12 +122,19 @@ TEST(PlantConfig, DeviceFileValidation) {
 
 TEST(PlantDeviceFile, EveryShippedFileLoadsForThePlantAndTheLocalizationWithTheSameNumbers) {
   const std::vector<std::string> files = shippedDeviceFiles();
-  ASSERT_GE(files.size(), 4u);  // swimmer, swimmer_half, swimmer_measured, swimmer_measured_hz
+  ASSERT_GE(files.size(), 5u);  // swimmer, swimmer_half, swimmer_measured, swimmer_measured_hz, rolling_sphere
+  int swimmers = 0;
   for (const std::string& f : files) {
     SCOPED_TRACE(f);
     const DeviceSpec s = loadDeviceSpec(f);
     const DeviceDescription d = loadDeviceFile(f);
-    EXPECT_EQ(s.type, DeviceType::kHelicalSwimmer);  // no `type:` in the shipped files: the default
+    if (s.type == DeviceType::kRollingSphere) {  // rolling_sphere.yaml: the plant's only (no camera-side model yet)
+      EXPECT_NO_THROW(device::makeDeviceModel(s, DeviceEnvironment{}));
+      EXPECT_THROW(camera::loadDeviceGeometry(f), ConfigError);
+      continue;
+    }
+    ++swimmers;
+    EXPECT_EQ(s.type, DeviceType::kHelicalSwimmer);  // no `type:` in the swimmer files: the default
     EXPECT_EQ(s.device_id, d.device_id);
     EXPECT_EQ(s.source_file, f);
     EXPECT_EQ(s.moment, d.moment);
@@ -142,6 +149,7 @@ TEST(PlantDeviceFile, EveryShippedFileLoadsForThePlantAndTheLocalizationWithTheS
     EXPECT_EQ(g.head_offset, s.head_offset);
     EXPECT_NO_THROW(device::HelicalSwimmerModel::make(s, FluidConfig{}, Vec3(0, 0, -kStandardGravity)));
   }
+  EXPECT_GE(swimmers, 4);
 }
 
 TEST(PlantDeviceFile, ExplicitHelicalSwimmerTypeIsTheDefault) {
@@ -152,7 +160,7 @@ TEST(PlantDeviceFile, ExplicitHelicalSwimmerTypeIsTheDefault) {
   EXPECT_EQ(typed.device_id, plain.device_id);
   EXPECT_EQ(typed.moment, plain.moment);
   EXPECT_EQ(std::string(deviceTypeName(typed.type)), "helical_swimmer");
-  EXPECT_EQ(acceptedDeviceTypes(), std::vector<std::string>{"helical_swimmer"});
+  EXPECT_EQ(acceptedDeviceTypes(), (std::vector<std::string>{"helical_swimmer", "rolling_sphere"}));
 }
 
 TEST(PlantDeviceFile, MisspeltKeyIsTheSameErrorForThePlantAndTheLocalization) {
@@ -182,11 +190,16 @@ TEST(PlantDeviceFile, MisspeltKeyIsTheSameErrorForThePlantAndTheLocalization) {
 }
 
 TEST(PlantDeviceFile, UnsupportedTypeIsAClearError) {
-  // rolling_sphere is issue 9: until then a file naming it is refused up front, naming the accepted types.
-  const std::string p = writeTemp("dev_sphere.yaml", "device_id: sphere1\ntype: rolling_sphere\nsphere: {radius: 1e-3}\n");
+  // threaded_capsule is not registered yet: a file naming it is refused up front, naming the accepted types.
+  const std::string p = writeTemp("dev_capsule.yaml", "device_id: capsule1\ntype: threaded_capsule\n");
   const std::string e = errorOf([&] { loadDeviceSpec(p); });
-  EXPECT_EQ(e, p + ":2: type: unsupported device type 'rolling_sphere' (accepted: helical_swimmer)");
+  EXPECT_EQ(e, p + ":2: type: unsupported device type 'threaded_capsule' (accepted: helical_swimmer, rolling_sphere)");
   EXPECT_EQ(errorOf([&] { camera::loadDeviceGeometry(p); }), e);
+  // rolling_sphere (issue 9) loads for the plant; the localization has no camera-side model of it yet.
+  const std::string sphere = configPath("devices/rolling_sphere.yaml");
+  EXPECT_EQ(loadDeviceSpec(sphere).type, DeviceType::kRollingSphere);
+  EXPECT_NE(errorOf([&] { camera::loadDeviceGeometry(sphere); }).find("has no camera-side geometry"),
+            std::string::npos);
   // Not a name at all.
   EXPECT_NE(errorOf([&] { loadDeviceSpec(writeTemp("dev_type_list.yaml", "type: [a]\n")); }).find("type: "),
             std::string::npos);

@@ -71,10 +71,14 @@ std::string swimmerWith(const std::string& from, const std::string& to, int& lin
 
 TEST(VisionDeviceFile, EveryShippedFileGivesTheDescriptionsGeometry) {
   const std::vector<std::string> files = shippedDeviceFiles();
-  ASSERT_GE(files.size(), 4u);  // swimmer, swimmer_half, swimmer_measured, swimmer_measured_hz
+  ASSERT_GE(files.size(), 4u);  // swimmer, swimmer_half, swimmer_measured, swimmer_measured_hz (+ rolling_sphere)
   for (const std::string& f : files) {
     SCOPED_TRACE(f);
     const rotamag::DeviceDescription d = rotamag::loadDeviceFile(f);
+    if (d.type != rotamag::DeviceType::kHelicalSwimmer) {  // no camera-side model of a sphere yet: a clear refusal
+      EXPECT_NE(errorOf([&] { loadDeviceGeometry(f); }).find("has no camera-side geometry"), std::string::npos);
+      continue;
+    }
     const DeviceGeometry g = loadDeviceGeometry(f);
     EXPECT_NO_THROW(g.validate());
     EXPECT_EQ(g.turns, d.turns);

@@ -19,7 +19,7 @@ std::string num(double v) {
 }
 
 // field_sources: [{type: coils} | {type: rotating_dipole, moment, moment_direction, spin_axis, position,
-//                 orientation (w, x, y, z), spin_angle}]
+//                 orientation (w, x, y, z), spin_angle, commanded}]
 std::vector<FieldSourceConfig> readFieldSources(const YamlReader& y, const YAML::Node& list) {
   if (!list.IsSequence() || list.size() == 0)
     y.fail(list, "field_sources", "must be a non-empty list of {type: coils} or {type: rotating_dipole, ...}");
@@ -34,7 +34,8 @@ std::vector<FieldSourceConfig> readFieldSources(const YamlReader& y, const YAML:
       y.onlyKeys(n, ctx, {"type"});
       f.kind = FieldSourceConfig::Kind::kCoils;
     } else if (type == "rotating_dipole") {
-      y.onlyKeys(n, ctx, {"type", "moment", "moment_direction", "spin_axis", "position", "orientation", "spin_angle"});
+      y.onlyKeys(n, ctx, {"type", "moment", "moment_direction", "spin_axis", "position", "orientation", "spin_angle",
+                        "commanded"});
       f.kind = FieldSourceConfig::Kind::kRotatingDipole;
       f.magnet.moment = y.requiredPositive(n, ctx, "moment");
       f.magnet.moment_direction = y.vec3(n, ctx, "moment_direction", f.magnet.moment_direction);
@@ -51,6 +52,7 @@ std::vector<FieldSourceConfig> readFieldSources(const YamlReader& y, const YAML:
         f.state.orientation = quat.normalized();
       }
       f.state.spin_angle = y.number(n, ctx, "spin_angle", 0.0);
+      f.commanded = y.boolean(n, ctx, "commanded", false);
     } else {
       y.fail(n["type"], ctx + ".type", "unknown field source '" + type + "' (accepted: coils, rotating_dipole)");
     }
@@ -89,6 +91,12 @@ void validate(const PlantConfig& c) {
       bad(ctx + "position, orientation and spin_angle must be finite (orientation a unit quaternion)");
   }
   if (coil_sources > 1) bad("field_sources: the coils may be listed once");
+  int commanded = 0;
+  for (const FieldSourceConfig& f : c.field_sources)
+    commanded += f.kind == FieldSourceConfig::Kind::kRotatingDipole && f.commanded;
+  if (commanded > 1)
+    bad("field_sources: at most one rotating_dipole may be commanded (rotamag/magnet/command names no magnet)");
+  if (!std::isfinite(c.floor.height)) bad("floor.height: must be finite");
   for (int ch = 0; ch < CoilSystem::kChannels; ++ch) {
     const HelmholtzPair& p = c.coils.system.pair(ch);
     const double min_bw = p.resistance / (2.0 * kPi * p.inductance);
@@ -107,6 +115,10 @@ void validate(const PlantConfig& c) {
     if (!d.initial_position.allFinite()) bad("devices: initial_position of " + d.spec.device_id + " must be finite");
     if (!(d.initial_axis.allFinite() && d.initial_axis.norm() > 1e-12))
       bad("devices: initial_axis of " + d.spec.device_id + " must be a non-zero vector");
+    if (c.floor.present && d.spec.type == DeviceType::kRollingSphere &&
+        d.initial_position.z() - d.spec.sphere_radius < c.floor.height - 1e-9)
+      bad("devices: " + d.spec.device_id + " starts inside the floor (centre z - radius = " +
+          num(d.initial_position.z() - d.spec.sphere_radius) + " m < floor.height " + num(c.floor.height) + " m)");
   }
   const IntegrationConfig& i = c.integration;
   if (!(i.step > 0 && i.step <= 0.01)) bad("integration.step: must be in (0, 0.01] s");
@@ -115,6 +127,9 @@ void validate(const PlantConfig& c) {
     bad("integration: absolute tolerances must be > 0");
   if (!(c.publish.state_rate >= 100.0 && c.publish.state_rate <= 1.0 / i.step + 1e-9))
     bad("publish.state_rate: must be >= 100 Hz and <= 1/integration.step = " + num(1.0 / i.step) + " Hz");
+  if (commanded > 0 &&
+      !(c.publish.magnet_state_rate >= 100.0 && c.publish.magnet_state_rate <= 1.0 / i.step + 1e-9))
+    bad("publish.magnet_state_rate: must be >= 100 Hz and <= 1/integration.step = " + num(1.0 / i.step) + " Hz");
 }
 
 PlantConfig loadPlantConfig(const std::string& path) {
@@ -122,7 +137,8 @@ PlantConfig loadPlantConfig(const std::string& path) {
   const YAML::Node root = loadYamlFile(path);
   y.requireMap(root, "");
   y.onlyKeys(root, "",
-             {"fluid", "gravity", "coils", "amplifier", "field_sources", "devices", "integration", "publish", "cameras"});
+             {"fluid", "gravity", "coils", "amplifier", "field_sources", "floor", "devices", "integration", "publish",
+              "cameras"});
   PlantConfig c;
   c.source_file = path;
 
@@ -148,6 +164,14 @@ PlantConfig loadPlantConfig(const std::string& path) {
   }
 
   if (y.has(root, "field_sources")) c.field_sources = readFieldSources(y, root["field_sources"]);
+
+  if (y.has(root, "floor")) {
+    const YAML::Node n = root["floor"];
+    y.requireMap(n, "floor");
+    y.onlyKeys(n, "floor", {"height"});
+    c.floor.present = true;
+    c.floor.height = y.number(n, "floor", "height", 0.0);
+  }
 
   const YAML::Node devices = y.require(root, "", "devices");
   if (!devices.IsSequence() || devices.size() == 0) y.fail(devices, "devices", "must be a non-empty list");
@@ -182,8 +206,9 @@ PlantConfig loadPlantConfig(const std::string& path) {
   const YAML::Node pub = root["publish"];
   if (pub.IsDefined() && !pub.IsNull()) {
     y.requireMap(pub, "publish");
-    y.onlyKeys(pub, "publish", {"state_rate"});
+    y.onlyKeys(pub, "publish", {"state_rate", "magnet_state_rate"});
     c.publish.state_rate = y.positive(pub, "publish", "state_rate", c.publish.state_rate);
+    c.publish.magnet_state_rate = y.positive(pub, "publish", "magnet_state_rate", c.publish.magnet_state_rate);
   }
 
   if (y.has(root, "cameras")) {

@@ -41,12 +41,21 @@ struct AmplifierDynamics {
 
 // One entry of `field_sources:` (docs/decisions.md, "Field sources and device types (issue 9)"). Absent = the coils
 // alone, as before. `coils` is the amplifier-driven coil system of `coils:`; `rotating_dipole` is an actuator magnet
-// (seed ch.4) held at a fixed pose and spin angle until the magnet drive moves it.
+// (seed ch.4) at a fixed pose and spin angle, or, with `commanded: true` (at most one), following
+// rotamag/magnet/command from that pose (docs/decisions.md "The magnet in the plant (issue 9)").
 struct FieldSourceConfig {
   enum class Kind { kCoils, kRotatingDipole };
   Kind kind = Kind::kCoils;
   field::DipoleMagnet magnet;  // kRotatingDipole
-  field::DipoleState state;    // kRotatingDipole: fixed pose and spin angle
+  field::DipoleState state;    // kRotatingDipole: fixed pose and spin angle (the start pose when commanded)
+  bool commanded = false;      // kRotatingDipole: follows the magnet commands
+};
+
+// Optional horizontal floor z = height (normal +z): devices with a contact model (rolling_sphere) rest and roll on
+// it; the helical swimmer's motion ignores it.
+struct FloorConfig {
+  bool present = false;
+  double height = 0.0;  // [m]
 };
 
 struct IntegrationConfig {
@@ -58,7 +67,8 @@ struct IntegrationConfig {
 };
 
 struct PublishConfig {
-  double state_rate = 200.0;  // [Hz] coil state and ground truth
+  double state_rate = 200.0;         // [Hz] coil state and ground truth
+  double magnet_state_rate = 200.0;  // [Hz] rotamag/magnet/state (only with a commanded rotating_dipole)
 };
 
 struct PlantConfig {
@@ -69,6 +79,7 @@ struct PlantConfig {
   CoilConfig coils = defaultCoilConfig();
   AmplifierDynamics amplifier;
   std::vector<FieldSourceConfig> field_sources{FieldSourceConfig{}};  // default: the coils
+  FloorConfig floor;
   std::vector<DevicePlacement> devices;
   IntegrationConfig integration;
   PublishConfig publish;

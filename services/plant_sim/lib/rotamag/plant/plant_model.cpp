@@ -7,6 +7,20 @@
 
 namespace rotamag::plant {
 
+MagnetSnapshot magnetAt(const MagnetInput& in, double t) {
+  MagnetSnapshot m;
+  m.state.position = in.position;
+  m.state.orientation = in.orientation;
+  double age = t - in.t_sample;
+  if (age < 0.0) age = 0.0;
+  m.stale = in.received && age > kMaxCommandExtrapolation;
+  if (age > kMaxCommandExtrapolation) age = kMaxCommandExtrapolation;  // then held
+  const double rate = in.enabled ? in.spin_rate : 0.0;
+  m.state.spin_angle = in.spin_angle + rate * age;  // interpolated between kHz commands (ch.4: omega_a)
+  m.spin_rate = m.stale ? 0.0 : rate;
+  return m;
+}
+
 PlantModel::PlantModel(PlantConfig config) : config_(std::move(config)) {
   validate(config_);
   for (int c = 0; c < kChannels; ++c)
@@ -22,9 +36,29 @@ PlantModel::PlantModel(PlantConfig config) : config_(std::move(config)) {
   for (const FieldSourceConfig& f : config_.field_sources) {
     if (f.kind == FieldSourceConfig::Kind::kCoils)
       coil_source_ = sources_.add(std::make_unique<field::CoilFieldSource>(config_.coils.system));
+    else if (f.commanded)
+      magnet_source_ = sources_.add(std::make_unique<field::RotatingDipoleSource>(f.magnet, f.state));
     else
       sources_.add(std::make_unique<field::RotatingDipoleSource>(f.magnet, f.state));
   }
+  floor_.present = config_.floor.present;
+  floor_.point = Vec3(0.0, 0.0, config_.floor.height);
+  floor_.normal = Vec3::UnitZ();
+}
+
+const field::RotatingDipoleSource* PlantModel::commandedMagnet() const {
+  if (magnet_source_ < 0) return nullptr;
+  return &static_cast<const field::RotatingDipoleSource&>(sources_.source(magnet_source_));
+}
+
+MagnetInput PlantModel::initialMagnetInput() const {
+  MagnetInput in;
+  if (const field::RotatingDipoleSource* m = commandedMagnet()) {
+    in.position = m->state().position;
+    in.orientation = m->state().orientation;
+    in.spin_angle = m->state().spin_angle;
+  }
+  return in;
 }
 
 int PlantModel::deviceIndex(const std::string& device_id) const {
@@ -44,6 +78,7 @@ PlantWorkspace PlantModel::makeWorkspace() const {
   ws.devices.resize(devices_.size());
   ws.sources = sources_;
   ws.coil_source = coil_source_;
+  ws.magnet_source = magnet_source_;
   return ws;
 }
 
@@ -89,6 +124,10 @@ void PlantModel::derivative(double t, const double* y, const PlantInputs& in, Pl
   // The coil source's state is the integrated currents; the other sources hold their configured state.
   if (ws.coil_source >= 0)
     static_cast<field::CoilFieldSource&>(ws.sources.source(ws.coil_source)).setCurrents(Vec3(y[0], y[1], y[2]));
+  // The commanded magnet at this very time t (spin angle interpolated at the commanded rate).
+  if (ws.magnet_source >= 0)
+    static_cast<field::RotatingDipoleSource&>(ws.sources.source(ws.magnet_source))
+        .setState(magnetAt(in.magnet, t).state);
 
   for (int k = 0; k < deviceCount(); ++k) {
     const device::BodyDynamics& d = devices_[k]->dynamics();
@@ -110,12 +149,14 @@ void PlantModel::derivative(double t, const double* y, const PlantInputs& in, Pl
     // Non-fluidic wrench about O_h (seed ch.2 eq 35: f, tau are the non-fluidic loads).
     const Vec3 f_w = f_mag + d.net_weight;
     const Vec3 tau_w = tau_mag + k_w.cross(f_mag) + (R * d.com_offset).cross(d.net_weight);
-    Vec6 wrench_h;
-    wrench_h.head<3>().noalias() = R.transpose() * f_w;
-    wrench_h.tail<3>().noalias() = R.transpose() * tau_w;
-    // Low-Reynolds mobility: [v; omega]_h = [A B; B^T C]^-1 [f; tau]_h.
-    Vec6 twist_h;
-    twist_h.noalias() = d.mobility6 * wrench_h;
+    // Low-Reynolds motion from the device type: by default [v; omega]_h = [A B; B^T C]^-1 [f; tau]_h; a type with
+    // a contact model (rolling_sphere) rolls on the floor.
+    device::BodyLoads loads;
+    loads.R = R;
+    loads.position = p;
+    loads.force = f_w;
+    loads.torque = tau_w;
+    const Vec6 twist_h = devices_[k]->bodyTwist(loads, floor_);
     const Vec3 v_w = R * twist_h.head<3>();
     const double wx = twist_h[3], wy = twist_h[4], wz = twist_h[5];
 
@@ -136,6 +177,7 @@ void PlantModel::derivative(double t, const double* y, const PlantInputs& in, Pl
     o.magnetic_force = f_mag;
     o.field = fs.b;
     o.magnet_position = pm;
+    o.on_floor = floor_.present && devices_[k]->onSupport(loads, floor_);
   }
 }
 

@@ -1,15 +1,17 @@
 #pragma once
 // The simulated physical world as one const model: three amplifier channels on the Helmholtz pairs
 // (RL circuits, seed ch.2 sec.4.1, Table 1), the applied field and gradient at each magnet summed over the field
-// sources (the coils, exact loop field, fed by the amplifier currents; rotating dipoles, seed ch.4 eq 3), and each
+// sources (the coils, exact loop field, fed by the amplifier currents; rotating dipoles, seed ch.4 eq 3, one of them
+// possibly following the magnet commands at the integration time), and each
 // device's low-Reynolds-number 6-DOF motion (its device type's mobility, e.g. seed ch.2 eq 35 inverted). The right-hand side is
 // allocation-free and writes its intermediate results into a caller-owned workspace.
 //
 // State vector y (all SI):
 //   y[0..2]            coil currents i_x, i_y, i_z [A]
 //   per device k, at 3 + 7k:
-//     [0..2]           O_h in world [m]
-//     [3..6]           world_R_helix as a quaternion (w, x, y, z)
+//     [0..2]           O_h in world [m] (a rolling sphere: its centre)
+//     [3..6]           world_R_helix as a quaternion (w, x, y, z) (world_R_body)
+// The commanded magnet is not integrated: the arm and spin motor are ideal followers (MagnetInput).
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -24,11 +26,41 @@
 
 namespace rotamag::plant {
 
+// The last magnet command as the plant applies it (rotamag/magnet/command, idl/magnet.idl). The arm and the spin
+// motor are ideal followers: the magnet is at `position`, `orientation`, and its spin angle at model time t is
+// spin_angle + spin_rate (t - t_sample), extrapolated for at most kMaxCommandExtrapolation and then held (as the
+// coil commands). Without a command: the configured pose, zero spin rate.
+struct MagnetInput {
+  Vec3 position = Vec3::Zero();          // magnet centre, world [m]
+  Quat orientation = Quat::Identity();   // world_R_magnet (unit)
+  double spin_angle = 0.0;               // [rad] at t_sample
+  double spin_rate = 0.0;                // [rad/s]
+  double t_sample = 0.0;                 // model time the command applies from [s]
+  bool enabled = true;                   // false: held where it was, not spinning
+  bool received = false;                 // a command has been applied
+};
+
+// The commanded magnet's state at model time t (what the RHS and the magnet-state output use).
+struct MagnetSnapshot {
+  field::DipoleState state;              // pose and spin angle at t
+  double spin_rate = 0.0;                // [rad/s]: 0 when disabled or once the extrapolation is held
+  bool stale = false;                    // the last command is older than kMaxCommandExtrapolation (held)
+};
+MagnetSnapshot magnetAt(const MagnetInput& in, double t);
+
+// MagnetState.fault_flags of the plant's magnet (idl/magnet.idl), OR over the interval since the previous sample.
+enum MagnetFaultFlag : uint32_t {
+  kMagnetDisabled = 1u << 0,         // the last command had enabled = false: held, not spinning
+  kMagnetCommandStale = 1u << 1,     // no command for more than kMaxCommandExtrapolation: spin angle held
+  kMagnetCommandRejected = 1u << 2,  // a magnet command was rejected (non-finite, not a unit quaternion)
+};
+
 // Inputs held between integration steps.
 struct PlantInputs {
   std::array<ChannelCommand, CoilSystem::kChannels> command{};
   bool enabled = true;                                           // false: currents commanded to zero
   std::array<double, CoilSystem::kChannels> current_limit{16.0, 16.0, 16.0};  // active i_ref limit [A] (i^2 t)
+  MagnetInput magnet;                                            // used when the plant has a commanded magnet
 };
 
 // What the right-hand side computed for one device (world frame).
@@ -39,6 +71,7 @@ struct DeviceOutputs {
   Vec3 magnetic_force = Vec3::Zero();    // grad(m . B) at the magnet centre [N]
   Vec3 field = Vec3::Zero();             // B at the magnet centre [T]
   Vec3 magnet_position = Vec3::Zero();   // [m]
+  bool on_floor = false;                 // resting on the floor (types with a contact model)
 };
 
 // Mutable scratch of one evaluation; sized once by PlantModel::makeWorkspace().
@@ -47,6 +80,7 @@ struct PlantWorkspace {
   std::vector<DeviceOutputs> devices;
   field::FieldSourceSet sources;  // the configured sources; their state (coil currents) is set per evaluation
   int coil_source = -1;           // index of the CoilFieldSource in `sources`, -1 if the coils apply no field
+  int magnet_source = -1;         // index of the commanded RotatingDipoleSource, -1 if none
 };
 
 class PlantModel {
@@ -71,6 +105,12 @@ class PlantModel {
   int stateSize() const { return kChannels + kDeviceStates * deviceCount(); }
   static int deviceOffset(int k) { return kChannels + kDeviceStates * k; }
 
+  // The commanded rotating dipole (field_sources entry with `commanded: true`), or nullptr.
+  const field::RotatingDipoleSource* commandedMagnet() const;
+  // Its configured pose, zero spin: the magnet input before any command.
+  MagnetInput initialMagnetInput() const;
+  const device::SupportPlane& floor() const { return floor_; }
+
   PlantWorkspace makeWorkspace() const;
   void initialState(double* y) const;                     // zero currents, configured poses
   void absoluteTolerances(double* atol) const;            // per state, from the integration config
@@ -85,6 +125,8 @@ class PlantModel {
   std::vector<std::shared_ptr<const device::DeviceModel>> devices_;
   field::FieldSourceSet sources_;  // prototype of the workspace's sources (state at its configured values)
   int coil_source_ = -1;
+  int magnet_source_ = -1;
+  device::SupportPlane floor_;
 };
 
 }  // namespace rotamag::plant

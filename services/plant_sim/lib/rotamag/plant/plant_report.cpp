@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <limits>
 
+#include "rotamag/device/rolling_sphere.h"
+
 namespace rotamag::plant {
 
 double referenceFieldMagnitude(const PlantModel& model) {
@@ -28,6 +30,14 @@ void logPlantSummary(const PlantModel& model) {
   }
   const double b_ref = referenceFieldMagnitude(model);
   for (int k = 0; k < model.deviceCount(); ++k) {
+    if (const auto* s = dynamic_cast<const device::RollingSphereModel*>(&model.device(k))) {
+      spdlog::info("plant: device {}: rolling_sphere r = {} m, |m| = {:.4g} A m^2, weight less buoyancy {:.4g} N; "
+                   "c_t = {:.4g} N s/m, c_r = {:.4g} N m s, c_roll = c_r + c_t r^2 = {:.4g} N m s; step-out "
+                   "m|B|/c_roll = {:.4g} rad/s per mT{}", s->spec.device_id, s->radius, s->dipole.norm(),
+                   s->net_weight.norm(), s->c_translation, s->c_rotation, s->c_rolling, s->stepOutRate(1e-3),
+                   model.floor().present ? "" : " (no floor configured: it sinks)");
+      continue;
+    }
     if (model.device(k).type() != DeviceType::kHelicalSwimmer) {
       spdlog::info("plant: device {}: type {}", model.device(k).deviceId(), deviceTypeName(model.device(k).type()));
       continue;

@@ -16,6 +16,9 @@ namespace {
 // A jump of the current reference larger than this many current tolerances restarts CVODE (BDF history would
 // otherwise straddle the discontinuity; measured: restarting is also the faster choice, docs/plant.md).
 constexpr double kReinitJump = 1.0;
+// A magnet command that moves the present magnet state by more than this restarts CVODE too.
+constexpr double kMagnetAngleJump = 1e-9;     // [rad]
+constexpr double kMagnetPositionJump = 1e-9;  // [m]
 }  // namespace
 
 struct PlantSimulator::Cvode {
@@ -59,6 +62,7 @@ PlantSimulator::PlantSimulator(const PlantModel& model)
       cv_(std::make_unique<Cvode>()) {
   const int n = model_.stateSize();
   for (int c = 0; c < CoilSystem::kChannels; ++c) inputs_.current_limit[c] = thermal_[c].limit(model_.amplifier(c));
+  inputs_.magnet = model_.initialMagnetInput();
 
   if (SUNContext_Create(nullptr, &cv_->ctx) != 0) throw std::runtime_error("SUNContext_Create failed");
   cv_->y = N_VNew_Serial(n, cv_->ctx);
@@ -107,6 +111,42 @@ void PlantSimulator::setCommand(const Vec3& current, const Vec3& current_rate, b
     if (std::abs(after - before) > kReinitJump * atol_i) need_reinit_ = true;
   }
   inputs_ = next;
+}
+
+void PlantSimulator::setMagnetCommand(const Vec3& position, const Quat& orientation, double spin_angle,
+                                      double spin_rate, bool enabled) {
+  if (!hasCommandedMagnet()) return;
+  const MagnetSnapshot before = magnetAt(inputs_.magnet, t_);
+  MagnetInput next;
+  next.received = true;
+  next.t_sample = t_;
+  next.enabled = enabled;
+  if (enabled) {
+    next.position = position;
+    next.orientation = orientation.normalized();
+    next.spin_angle = spin_angle;
+    next.spin_rate = spin_rate;
+  } else {  // motor and arm disabled: the magnet stays where it is, not spinning
+    next.position = before.state.position;
+    next.orientation = before.state.orientation;
+    next.spin_angle = before.state.spin_angle;
+    next.spin_rate = 0.0;
+  }
+  const MagnetSnapshot after = magnetAt(next, t_);
+  // The spin angle may be wrapped by the drive: only its value modulo 2 pi matters to the field.
+  if (std::abs(std::remainder(after.state.spin_angle - before.state.spin_angle, 2.0 * kPi)) > kMagnetAngleJump ||
+      (after.state.position - before.state.position).norm() > kMagnetPositionJump ||
+      after.state.orientation.angularDistance(before.state.orientation) > kMagnetAngleJump)
+    need_reinit_ = true;
+  inputs_.magnet = next;
+}
+
+Vec3 PlantSimulator::magnetMoment() const {
+  const field::RotatingDipoleSource* src = model_.commandedMagnet();
+  if (!src) return Vec3::Zero();
+  field::RotatingDipoleSource m(*src);
+  m.setState(magnet().state);
+  return m.moment();
 }
 
 void PlantSimulator::step() { advance(model_.config().integration.step); }

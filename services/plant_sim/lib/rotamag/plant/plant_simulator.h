@@ -38,6 +38,19 @@ class PlantSimulator {
   // New coil command, applying from the current model time. A jump of the reference restarts CVODE.
   void setCommand(const Vec3& current, const Vec3& current_rate, bool enabled);
 
+  // New magnet command (only with a commanded rotating_dipole; otherwise ignored), applying from the current model
+  // time: pose held, spin angle advancing at spin_rate (MagnetInput). enabled = false holds the magnet where it is
+  // now, not spinning. A change of the magnet's state at the present time (not the continuation of the previous
+  // command) restarts CVODE.
+  void setMagnetCommand(const Vec3& position, const Quat& orientation, double spin_angle, double spin_rate,
+                        bool enabled);
+  bool hasCommandedMagnet() const { return model_.commandedMagnet() != nullptr; }
+  // The commanded magnet at time(): pose, spin angle and rate, staleness (configured pose before any command).
+  MagnetSnapshot magnet() const { return magnetAt(inputs_.magnet, t_); }
+  // Its dipole moment in the world at time() [A m^2] (zero without a commanded magnet).
+  Vec3 magnetMoment() const;
+  const MagnetInput& magnetInput() const { return inputs_.magnet; }
+
   // Advances by one configured step (integration.step), or by dt.
   void step();
   void advance(double dt);
