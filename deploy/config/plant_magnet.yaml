@@ -16,7 +16,9 @@ field_sources:
     moment: 12.6                  # |m_a| [A m^2]: 25.4 mm N42 cylinder (ch.4 fit 12.7, ch.5 12.6)
     moment_direction: [0, 0, 1]   # diametrically magnetised: normal to the spin axis (ch.4 m_a^T w_a = 0)
     spin_axis: [1, 0, 0]          # magnet (holder) frame
-    position: [0, 0, 0.15635]     # start: 15 cm above the sphere's centre (radial position, ch.4 fig.1)
+    position: [0, 0, 0.15635]     # start: 15 cm above the sphere's centre (radial position, ch.4 fig.1).
+                                  # There B = 0.37..0.75 mT: the sphere's rolling step-out m|B|/c_roll is
+                                  # 3.9 rad/s at the weakest field, and ch.4 eq 20 allows a constant 1.96 rad/s.
     orientation: [1, 0, 0, 0]     # world_R_magnet (w, x, y, z)
     commanded: true               # follow rotamag/magnet/command
 

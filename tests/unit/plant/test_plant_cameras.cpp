@@ -192,6 +192,17 @@ TEST(PlantCameras, RenderedSilhouetteHasTheSizeOfTheSimulatedDevice) {
   const camera::DeviceGeometry g_fat = renderGeometry(fat);
   extent(g_fat, w, h);
   EXPECT_NEAR(w, 2 * (fat.helix_radius + fat.filament_radius) * px_per_m, 2.0);  // 57.6 px
+  // A rolling sphere (issue 9) is drawn as a disc of its radius (the renderer's head at the centre).
+  DeviceSpec sphere;
+  sphere.type = DeviceType::kRollingSphere;
+  sphere.device_id = "sphere1";
+  sphere.sphere_radius = 1e-3;
+  const camera::DeviceGeometry g_sphere = renderGeometry(sphere);
+  EXPECT_NO_THROW(g_sphere.validate());
+  EXPECT_DOUBLE_EQ(g_sphere.boundingRadius(), 1e-3);
+  extent(g_sphere, w, h);
+  EXPECT_NEAR(w, 2e-3 * px_per_m, 2.0);  // 64 px
+  EXPECT_NEAR(h, 2e-3 * px_per_m, 2.0);
 }
 
 }  // namespace
