@@ -71,10 +71,14 @@ std::string swimmerWith(const std::string& from, const std::string& to, int& lin
 
 TEST(VisionDeviceFile, EveryShippedFileGivesTheDescriptionsGeometry) {
   const std::vector<std::string> files = shippedDeviceFiles();
-  ASSERT_GE(files.size(), 4u);  // swimmer, swimmer_half, swimmer_measured, swimmer_measured_hz
+  ASSERT_GE(files.size(), 4u);  // swimmer, swimmer_half, swimmer_measured, swimmer_measured_hz (+ rolling_sphere)
   for (const std::string& f : files) {
     SCOPED_TRACE(f);
     const rotamag::DeviceDescription d = rotamag::loadDeviceFile(f);
+    if (d.type != rotamag::DeviceType::kHelicalSwimmer) {  // no camera-side model of a sphere yet: a clear refusal
+      EXPECT_NE(errorOf([&] { loadDeviceGeometry(f); }).find("has no camera-side geometry"), std::string::npos);
+      continue;
+    }
     const DeviceGeometry g = loadDeviceGeometry(f);
     EXPECT_NO_THROW(g.validate());
     EXPECT_EQ(g.turns, d.turns);
@@ -141,13 +145,13 @@ TEST(VisionDeviceFile, LocalizationConfigReportsTheDeviceFilesError) {
 }
 
 TEST(VisionDeviceFile, UnsupportedTypeIsAClearError) {
-  // rolling_sphere and threaded_capsule are issue 9; until then they are refused, naming the accepted types.
-  for (const std::string type : {"rolling_sphere", "threaded_capsule"}) {
+  // threaded_capsule is not registered yet: refused, naming the accepted types (rolling_sphere is, issue 9).
+  for (const std::string type : {"threaded_capsule"}) {
     SCOPED_TRACE(type);
     const std::string p = writeFile("typed.yaml", "type: " + type + "\n" +
                                                       readText(rotamag::configPath("devices/swimmer.yaml")));
     const std::string e = errorOf([&] { loadDeviceGeometry(p); });
-    EXPECT_EQ(e, p + ":1: type: unsupported device type '" + type + "' (accepted: helical_swimmer)");
+    EXPECT_EQ(e, p + ":1: type: unsupported device type '" + type + "' (accepted: helical_swimmer, rolling_sphere)");
     EXPECT_EQ(errorOf([&] { rotamag::loadDeviceFile(p); }), e);
   }
   const std::string ok = writeFile("typed_ok.yaml", "type: helical_swimmer\n" +
