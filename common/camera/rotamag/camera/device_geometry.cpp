@@ -51,6 +51,8 @@ DeviceGeometry deviceGeometry(const rotamag::DeviceDescription& d) {
       g.head_radius = d.head_radius;
       g.head_offset = d.head_offset;
       return g;
+    case rotamag::DeviceType::kRollingSphere:
+      break;  // the localization's silhouette model is the helix's; a sphere is not localized yet (issue 9)
   }
   throw ConfigError((d.source_file.empty() ? std::string("device") : d.source_file) + ": type: '" +
                     rotamag::deviceTypeName(d.type) + "' has no camera-side geometry");
