@@ -68,6 +68,7 @@ inline constexpr const char* kCameraCalibration = "rotamag/camera/calibration";
 inline constexpr const char* kMagnetSetpoint = "rotamag/magnet/setpoint";
 inline constexpr const char* kMagnetCommand = "rotamag/magnet/command";
 inline constexpr const char* kMagnetState = "rotamag/magnet/state";
+inline constexpr const char* kMagnetDriveStatus = "rotamag/magnet/drive_status";
 inline constexpr const char* kHealth = "rotamag/health";
 inline constexpr const char* kClockTick = "rotamag/clock/tick";
 inline constexpr const char* kClockAck = "rotamag/clock/ack";
