@@ -1,0 +1,61 @@
+#pragma once
+// Actuator-motor drive configuration (deploy/config/motor_drive.yaml), validated on load: errors name the file,
+// the line, the key and the reason, and are thrown as rotamag::ConfigError. docs/drive.md "Motor drive".
+#include <string>
+
+#include "rotamag/drive_core/drive_core.h"
+#include "rotamag/util/types.h"
+
+namespace rotamag::motor {
+
+struct MotorDriveConfig {
+  std::string port = "sim";            // sim (rotamag/magnet/command); a real motor/robot port is a later seam
+  double rate_hz = 1000;               // loop rate = rotamag/magnet/command rate
+  double status_rate_hz = 50;          // rotamag/magnet/drive_status rate
+  double watchdog_timeout = 0.5;       // [s] no valid setpoint for this long while running -> retract
+  double shutdown_ramp_time = 8.0;     // [s] SIGINT/SIGTERM: retracted and stopped within this (>= the worst case)
+  bool start_enabled = true;
+
+  // The magnet in its holder (holder frame). Must match the plant's rotating_dipole (or the real holder).
+  Vec3 holder_spin_axis = Vec3::UnitX();     // axis the spin motor turns the magnet about
+  Vec3 holder_moment_direction = Vec3::UnitZ();  // dipole direction at spin angle 0 (perpendicular part used)
+
+  // Motor and arm limits.
+  double max_spin_rate = 2 * kPi * 20;  // [rad/s] |Omega| (setpoints above are rejected)
+  double max_spin_acceleration = 500;   // [rad/s^2]
+  double max_speed = 0.05;              // [m/s] magnet centre
+  double max_acceleration = 0.2;        // [m/s^2]
+  double max_axis_rate = 1.0;           // [rad/s] turn of the rotation axis
+
+  // Where the magnet may be commanded: inside the box, and at least min_clearance from the device workspace box
+  // (the tank/floor the device moves in).
+  Vec3 workspace_min{-0.15, -0.15, 0.05};
+  Vec3 workspace_max{0.15, 0.15, 0.30};
+  Vec3 device_workspace_min{-0.10, -0.10, -0.05};
+  Vec3 device_workspace_max{0.10, 0.10, 0.0};
+  double min_clearance = 0.04;          // [m] magnet centre to the device workspace box
+
+  // Safe state (a stopped magnet pulls hardest, ch.4 sec. on force safety): spin to zero and go here.
+  Vec3 retract_position{0.0, 0.0, 0.28};
+  Vec3 initial_rotation_axis = Vec3::UnitX();  // world spin axis at start (the holder's pose at the retract point)
+
+  // ch.5 law: direction from the magnet to the device (world), projected onto the spin plane. MagnetSetpoint
+  // carries no device position; the device lies below the magnet by default.
+  Vec3 law_device_direction = -Vec3::UnitZ();
+
+  drive::DriveCoreConfig coreConfig() const;
+};
+
+// Worst-case time [s] from anywhere in the workspace at full speed to retracted and stopped (trapezoid profile;
+// spin braking runs at the same time).
+double worstCaseRetractTime(const MotorDriveConfig& c);
+
+// Distance [m] from p to the device workspace box (0 inside).
+double deviceClearance(const MotorDriveConfig& c, const Vec3& p);
+
+// Throws rotamag::ConfigError if a value is out of range (names the key).
+void validate(const MotorDriveConfig& cfg, const std::string& source = "motor drive config");
+
+MotorDriveConfig loadMotorDriveConfig(const std::string& path);
+
+}  // namespace rotamag::motor
