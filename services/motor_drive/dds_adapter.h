@@ -1,0 +1,60 @@
+#pragma once
+// The motor drive's DDS side: SimMotorPort (rotamag/magnet/command to the plant simulator), conversions between
+// the wire types (idl/magnet.idl) and the DDS-free drive types, and the inbox that hands samples from the DDS
+// threads to the loop thread.
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <rotamag/msg/magnet.h>
+#include <rotamag/msg/magnetPubSubTypes.h>
+
+#include "rotamag/dds/node.h"
+#include "rotamag/motor_drive/magnet_setpoint.h"
+#include "rotamag/motor_drive/motor_drive.h"
+#include "rotamag/motor_drive/motor_port.h"
+
+namespace rotamag::motor {
+
+// Publishes every command on rotamag/magnet/command (role stream) for the plant simulator (or a robot bridge).
+// zero() publishes the hold at the retract point with spin rate 0 and enabled = false. It does not measure:
+// the plant publishes rotamag/magnet/state itself.
+class SimMotorPort : public MotorPort {
+ public:
+  SimMotorPort(dds::Writer<msg::MagnetCommand>& writer, const Vec3& retract_position);
+  void writeCommand(const MagnetCommandData& cmd) override;
+  std::string name() const override { return std::string("sim:") + dds::topic::kMagnetCommand; }
+
+ private:
+  dds::Writer<msg::MagnetCommand>& writer_;
+  msg::MagnetCommand sample_;
+};
+
+MagnetSetpoint fromMsg(const msg::MagnetSetpoint& m);
+void toMsg(const MotorDriveStatus& s, msg::MagnetDriveStatus& out);
+
+// Setpoints and controls in arrival order, from the DDS threads to the loop thread.
+class MotorInbox {
+ public:
+  struct Item {
+    bool is_control = false;
+    MagnetSetpoint setpoint;
+    bool enable = true;
+    std::string reason;
+  };
+
+  MotorInbox();
+  void pushSetpoint(const MagnetSetpoint& sp);
+  void pushControl(bool enable, const std::string& reason);
+  // Swaps the pending items into `out` (cleared first); returns how many were dropped since the last call.
+  uint64_t take(std::vector<Item>& out);
+
+ private:
+  static constexpr std::size_t kCapacity = 256;
+  void push(Item&& item);
+  std::mutex mutex_;
+  std::vector<Item> pending_;
+  uint64_t dropped_ = 0;
+};
+
+}  // namespace rotamag::motor

@@ -1,0 +1,236 @@
+// rotamag-motor-drive: magnet setpoints -> magnet commands at rate_hz (docs/drive.md "Motor drive").
+//   rotamag-motor-drive [--config motor_drive.yaml] [--realtime]
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <rotamag/msg/coilPubSubTypes.h>  // DriveControl
+
+#include "dds_adapter.h"
+#include "rotamag/config/coil_config.h"  // configPath, ConfigError
+#include "rotamag/dds/node.h"
+#include "rotamag/dds/sim_clock.h"
+#include "rotamag/drive_core/loop_timing.h"
+#include "rotamag/motor_drive/motor_config.h"
+#include "rotamag/motor_drive/motor_drive.h"
+
+namespace {
+
+using namespace rotamag::motor;
+namespace rdds = rotamag::dds;
+namespace msg = rotamag::msg;
+using rotamag::ConfigError;
+using rotamag::configPath;
+using rotamag::drive::PeriodicLoop;
+using rotamag::drive::modeName;
+using rotamag::drive::tryRealtime;
+
+constexpr double kShutdownGrace = 1.0;       // [s] beyond shutdown_ramp_time: hard stop of the loop
+constexpr double kRejectReportPeriod = 0.2;  // [s] at most this often a rejection goes to health as an error
+constexpr double kStatsLogPeriod = 10.0;     // [s]
+
+int run(int argc, char** argv) {
+  CLI::App app{"rotamag actuator-motor drive: magnet setpoints -> magnet pose and spin commands"};
+  std::string config_file = configPath("motor_drive.yaml");
+  bool realtime = false;
+  app.add_option("--config", config_file, "motor drive configuration (YAML)")->capture_default_str();
+  app.add_flag("--realtime", realtime, "run the loop under SCHED_FIFO (warns if not permitted)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  MotorDriveConfig cfg;
+  try {
+    cfg = loadMotorDriveConfig(config_file);
+  } catch (const ConfigError& e) {
+    spdlog::error("[motor_drive] configuration error: {}", e.what());
+    return 2;
+  }
+
+  rdds::shutdown::install();
+  rdds::Node node("motor-drive");
+  rdds::ServiceClock clock(node);  // model time when ROTAMAG_CLOCK=sim (the plant's lock-step), else the wall
+  auto command_writer = node.makeWriter<msg::MagnetCommandPubSubType>(rdds::topic::kMagnetCommand, "stream");
+  auto status_writer = node.makeWriter<msg::MagnetDriveStatusPubSubType>(rdds::topic::kMagnetDriveStatus, "stream");
+  // The only port of this build (config validation says so); a real motor/robot port plugs in here
+  // (motor_port.h). A measuring port would publish rotamag/magnet/state; the sim port does not measure.
+  auto port = std::make_unique<SimMotorPort>(*command_writer, cfg.retract_position);
+  MotorDrive drive(cfg, *port);
+
+  MotorInbox inbox;
+  auto setpoint_reader = node.makeReader<msg::MagnetSetpointPubSubType>(
+      rdds::topic::kMagnetSetpoint, "setpoint",
+      [&inbox](const msg::MagnetSetpoint& m, const eprosima::fastdds::dds::SampleInfo&) { inbox.pushSetpoint(fromMsg(m)); });
+  auto control_reader = node.makeReader<msg::DriveControlPubSubType>(
+      rdds::topic::kDriveControl, "command",
+      [&inbox](const msg::DriveControl& m, const eprosima::fastdds::dds::SampleInfo&) {
+        inbox.pushControl(m.enable(), m.reason().to_string());
+      });
+
+  if (realtime && clock.simulated()) {
+    spdlog::info("[motor_drive] --realtime ignored on the simulated clock: the loop keeps model time exactly");
+    realtime = false;
+  }
+  if (realtime) {
+    std::string why;
+    if (!tryRealtime(80, why)) {
+      spdlog::warn("[motor_drive] --realtime: {}; running with normal scheduling", why);
+    } else if (!why.empty()) {
+      spdlog::warn("[motor_drive] --realtime: {}", why);
+    } else {
+      spdlog::info("[motor_drive] SCHED_FIFO priority 80, memory locked");
+    }
+  }
+
+  spdlog::info("[motor_drive] port {}, {} Hz, watchdog {} s, spin <= {} rad/s, pose <= {} m/s, retract [{}, {}, {}], "
+               "mode {}, {} clock",
+               port->name(), cfg.rate_hz, cfg.watchdog_timeout, cfg.max_spin_rate, cfg.max_speed,
+               cfg.retract_position.x(), cfg.retract_position.y(), cfg.retract_position.z(), modeName(drive.mode()),
+               clock.simulated() ? "simulated (lock-step)" : "wall");
+  node.setState(rdds::HealthState::kOk);
+
+  clock.join();  // lock-step: from here the plant waits for every tick of this loop
+  PeriodicLoop loop(cfg.rate_hz, &clock.get());
+  const int status_every = std::max(1, static_cast<int>(std::lround(cfg.rate_hz / cfg.status_rate_hz)));
+  std::vector<MotorInbox::Item> items;
+  std::vector<DriveEvent> events;
+  items.reserve(256);
+  events.reserve(256);
+  msg::MagnetDriveStatus status_msg;
+  double last_reject_report = -1e9;
+  uint64_t rejects_unreported = 0;
+  double shutdown_at = 0;
+  double last_stats_log = 0;
+  uint64_t reported_overruns = 0;
+  bool first = true;
+
+  while (true) {
+    const double now = loop.waitNext();
+    if (first) {
+      last_stats_log = now;
+      first = false;
+    }
+    if (const uint64_t dropped = inbox.take(items)) node.count("inbox_dropped", dropped);
+    for (const MotorInbox::Item& it : items) {
+      if (it.is_control) {
+        spdlog::info("[motor_drive] DriveControl enable={} reason='{}'", it.enable, it.reason);
+        drive.applyControl(it.enable, it.reason, now);
+        continue;
+      }
+      const SetpointResult r = drive.applySetpoint(it.setpoint, now);
+      if (!r.accepted) {
+        node.count("rejected_setpoints");
+        // Every rejection is counted; the error report is rate-limited so a bad publisher cannot flood health.
+        if (now - last_reject_report >= kRejectReportPeriod) {
+          node.reportError("rejected setpoint from '" + it.setpoint.device_id + "': " + r.reason +
+                           (rejects_unreported ? " (+" + std::to_string(rejects_unreported) + " more)" : ""));
+          last_reject_report = now;
+          rejects_unreported = 0;
+        } else {
+          ++rejects_unreported;
+        }
+      }
+    }
+
+    if (rdds::shutdown::requested() && !drive.shutdownRequested()) {
+      spdlog::info("[motor_drive] shutdown requested: stopping the spin and retracting");
+      node.setState(rdds::HealthState::kStopping);
+      drive.requestShutdown();
+      shutdown_at = now;
+    }
+
+    drive.tick(now);
+
+    drive.takeEvents(events);
+    for (const DriveEvent& e : events) {
+      switch (e.kind) {
+        case DriveEvent::Kind::kRejected:
+          break;  // reported above
+        case DriveEvent::Kind::kLimitChanged:
+          spdlog::warn("[motor_drive] {}", e.message);
+          node.count("limit_changes");
+          break;
+        case DriveEvent::Kind::kHardClamp:
+          node.count("hard_clamps");
+          node.reportError(e.message);
+          break;
+        case DriveEvent::Kind::kWatchdog:
+          node.count("watchdog_trips");
+          node.reportError(e.message + " (retracting)");
+          if (!drive.shutdownRequested()) node.setState(rdds::HealthState::kDegraded);
+          break;
+        case DriveEvent::Kind::kModeChanged:
+          spdlog::info("[motor_drive] {}", e.message);
+          if (drive.shutdownRequested()) break;
+          if (drive.mode() == DriveMode::kRunning || drive.mode() == DriveMode::kIdle ||
+              drive.mode() == DriveMode::kDisabled)
+            node.setState(rdds::HealthState::kOk);
+          break;
+        case DriveEvent::Kind::kMeasurement:
+          node.count("measure_errors");
+          node.reportError(e.message);
+          break;
+        case DriveEvent::Kind::kPortError:
+        case DriveEvent::Kind::kFault:
+          node.count("faults");
+          node.reportError(e.message);
+          node.setState(rdds::HealthState::kError);
+          break;
+      }
+    }
+
+    if (loop.ticks() % status_every == 0 || drive.shutdownComplete()) {
+      toMsg(drive.status(), status_msg);
+      status_writer->write(status_msg);
+    }
+    if (loop.overruns() != reported_overruns) {
+      node.count("overruns", loop.overruns() - reported_overruns);
+      reported_overruns = loop.overruns();
+    }
+    if (now - last_stats_log >= kStatsLogPeriod) {
+      spdlog::info("[motor_drive] loop: {}", loop.summary());
+      last_stats_log = now;
+    }
+    if (drive.shutdownComplete()) break;
+    if (drive.shutdownRequested() && now - shutdown_at > cfg.shutdown_ramp_time + kShutdownGrace) {
+      spdlog::warn("[motor_drive] retract did not complete within {} s; commanding the safe state",
+                   cfg.shutdown_ramp_time + kShutdownGrace);
+      break;
+    }
+  }
+
+  // Whatever happened above, the last word to the motor is the safe state (retract point, no spin).
+  try {
+    port->zero();
+  } catch (const std::exception& e) {
+    spdlog::error("[motor_drive] final zero failed: {}", e.what());
+  }
+  spdlog::info("[motor_drive] stopped; loop: {}; {} setpoints accepted, {} rejected", loop.summary(),
+               drive.status().accepted_setpoints, drive.status().rejected_setpoints);
+  node.publishHealthNow();
+  // Readers go first (no callback into a dead inbox), then writers; the Node deletes the rest.
+  setpoint_reader.reset();
+  control_reader.reset();
+  port.reset();
+  command_writer.reset();
+  status_writer.reset();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    spdlog::error("[motor_drive] fatal: {}", e.what());
+    return 1;
+  }
+}
