@@ -265,5 +265,48 @@ TEST(MotorSpeedLaw, PeakFiguresMatchTheLaw) {
   EXPECT_NEAR(lawPeakAcceleration(k), peak_acc, 1e-4 * peak_acc);
 }
 
+TEST(MotorSpeedLaw, NegativeRateRunsTheLawBackwards) {
+  MotorRig rig;
+  const double mean_rate = -2 * kPi * 0.8;
+  const double k_hat = lawGainForMeanRate(mean_rate);
+  rig.stream(setpoint(kGood, Vec3::UnitY(), mean_rate, 1), 4000);
+  EXPECT_EQ(rig.drive.status().speed_law, SpeedLaw::kLateralForce);
+  const MotorAllocator& alloc = rig.drive.allocator();
+  const double start = alloc.spinAngle();
+  double max_rate_err = 0;
+  for (int k = 0; k < 2000; ++k) {
+    rig.drive.applySetpoint(setpoint(kGood, Vec3::UnitY(), mean_rate, 1), rig.now);
+    rig.tick();
+    ASSERT_LT(rig.cmd().spin_rate, 0) << k;
+    max_rate_err = std::max(max_rate_err, std::abs(-rig.cmd().spin_rate - magnet::spinLawRate(k_hat, alloc.lawAngle())));
+  }
+  EXPECT_LT(max_rate_err, 0.01 * lawPeakRate(k_hat));
+  // Two seconds at the law's mean frequency (the angle over whole periods would be exact; here within a turn).
+  EXPECT_NEAR((alloc.spinAngle() - start) / (2.0 * 2 * kPi), mean_rate / (2 * kPi), 0.5 / 2.0);
+}
+
+TEST(MotorWorkspace, GuardKeepsTheMagnetOutOfTheDeviceSpace) {
+  // A box that reaches down beside the device box: the straight path between two admissible points low on
+  // either side passes over the device box closer than min_clearance. The guard slides it over instead.
+  MotorDriveConfig cfg;
+  cfg.workspace_min.z() = 0.0;
+  MotorRig rig(cfg);
+  const Vec3 a(-0.14, 0, 0.03), b(0.14, 0, 0.03);
+  ASSERT_EQ(rig.drive.allocator().validate(setpoint(a, Vec3::UnitX(), 0)), "");
+  ASSERT_EQ(rig.drive.allocator().validate(setpoint(b, Vec3::UnitX(), 0)), "");
+  ASSERT_NE(rig.drive.allocator().validate(setpoint(Vec3(0, 0, 0.03), Vec3::UnitX(), 0)), "");
+  double min_clearance = 1;
+  bool at_b = false;
+  for (int k = 0; k < 30000 && !at_b; ++k) {
+    rig.drive.applySetpoint(setpoint(k < 10000 ? a : b, Vec3::UnitX(), 0), rig.now);
+    rig.tick();
+    min_clearance = std::min(min_clearance, deviceClearance(cfg, rig.cmd().position));
+    at_b = k > 10000 && rig.cmd().position == b;
+  }
+  EXPECT_GE(min_clearance, cfg.min_clearance - 1e-12);
+  EXPECT_TRUE(at_b);
+  EXPECT_GT(rig.drive.status().workspace_guards, 0u);
+}
+
 }  // namespace
 }  // namespace rotamag::motor
