@@ -86,3 +86,11 @@ if(TARGET rotamag-localization)
                        COST 1000 RUN_SERIAL TRUE)
 endif()
 set_tests_properties(${ROTAMAG_STACK_TESTS} PROPERTIES RESOURCE_LOCK stack)
+
+# The actuator-motor drive alone: setpoints in, magnet commands out, watchdog retract (no plant needed).
+if(TARGET rotamag-motor-drive)
+  add_executable(integration_motor_drive motor_drive_test.cpp)
+  target_link_libraries(integration_motor_drive PRIVATE rotamag_test_support GTest::gtest_main)
+  add_dependencies(integration_motor_drive rotamag-motor-drive)
+  rotamag_integration_test(integration_motor_drive MotorDriveProcess.FollowsSetpointsAndRetractsWhenTheStreamStops)
+endif()
