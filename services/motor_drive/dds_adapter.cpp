@@ -46,7 +46,7 @@ MagnetSetpoint fromMsg(const msg::MagnetSetpoint& m) {
 void toMsg(const MotorDriveStatus& s, msg::MagnetDriveStatus& out) {
   out.header().stamp_ns(dds::nowNs());
   out.header().frame_id("world");
-  out.mode(static_cast<uint8_t>(s.mode));
+  out.mode(static_cast<msg::DriveMode>(s.mode));  // the core's modes are DriveMode's values (coil drive's adapter)
   dds::toMsg(s.position, out.position());
   dds::toMsg(s.velocity, out.velocity());
   dds::toMsg(s.target_position, out.target_position());

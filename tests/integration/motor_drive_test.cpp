@@ -116,7 +116,7 @@ TEST(MotorDriveProcess, FollowsSetpointsAndRetractsWhenTheStreamStops) {
   auto st = status->latest();
   ASSERT_TRUE(st.has_value());
   EXPECT_GE(st->rejected_setpoints(), 1u);
-  EXPECT_EQ(st->mode(), 2);
+  EXPECT_EQ(st->mode(), msg::DRIVE_RUNNING);
   EXPECT_LT((pos(*log.latest()) - work).norm(), 1e-9);
 
   // The planner goes silent: watchdog (0.5 s), then the spin brakes (30 rad/s at 500 rad/s^2) and the magnet
@@ -152,7 +152,7 @@ TEST(MotorDriveProcess, FollowsSetpointsAndRetractsWhenTheStreamStops) {
   std::this_thread::sleep_for(300ms);
   st = status->latest();
   ASSERT_TRUE(st.has_value());
-  EXPECT_EQ(st->mode(), 3) << "drive mode should be watchdog";
+  EXPECT_EQ(st->mode(), msg::DRIVE_WATCHDOG) << "drive mode should be watchdog";
   EXPECT_TRUE(st->at_retract());
   EXPECT_EQ(st->watchdog_trips(), 1u);
 
