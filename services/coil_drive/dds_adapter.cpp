@@ -72,41 +72,4 @@ void toCoilState(const DriveStatusData& s, const Mat3& field_per_amp, msg::CoilS
   out.fault_flags(0);
 }
 
-DriveInbox::DriveInbox() { pending_.reserve(kCapacity); }
-
-void DriveInbox::push(Item&& item) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (pending_.size() >= kCapacity) {
-    // Keep the newest setpoints (the drive follows the latest intent) and never lose a DriveControl.
-    auto victim = std::find_if(pending_.begin(), pending_.end(), [](const Item& i) { return !i.is_control; });
-    pending_.erase(victim == pending_.end() ? pending_.begin() : victim);
-    ++dropped_;
-  }
-  pending_.push_back(std::move(item));
-}
-
-void DriveInbox::pushSetpoint(const FieldSetpoint& sp) {
-  Item it;
-  it.setpoint = sp;
-  push(std::move(it));
-}
-
-void DriveInbox::pushControl(bool enable, const std::string& reason) {
-  Item it;
-  it.is_control = true;
-  it.enable = enable;
-  it.reason = reason;
-  push(std::move(it));
-}
-
-uint64_t DriveInbox::take(std::vector<Item>& out) {
-  out.clear();
-  std::lock_guard<std::mutex> lock(mutex_);
-  out.swap(pending_);
-  if (pending_.capacity() < kCapacity) pending_.reserve(kCapacity);
-  const uint64_t d = dropped_;
-  dropped_ = 0;
-  return d;
-}
-
 }  // namespace rotamag::drive

@@ -9,6 +9,7 @@
 #include <rotamag/msg/coil.h>
 #include <rotamag/msg/coilPubSubTypes.h>
 
+#include "rotamag/drive_core/setpoint_inbox.h"
 #include "rotamag/dds/node.h"
 #include "rotamag/drive/coil_port.h"
 #include "rotamag/drive/drive_controller.h"
@@ -40,28 +41,7 @@ void toMsg(const DriveStatusData& s, msg::DriveStatus& out);
 // model), sim_time 0 (real hardware), voltage NaN (not measured), fault_flags 0.
 void toCoilState(const DriveStatusData& s, const Mat3& field_per_amp, msg::CoilState& out);
 
-// Setpoints and controls in arrival order, from the DDS threads to the loop thread.
-class DriveInbox {
- public:
-  struct Item {
-    bool is_control = false;
-    FieldSetpoint setpoint;
-    bool enable = true;
-    std::string reason;
-  };
-
-  DriveInbox();
-  void pushSetpoint(const FieldSetpoint& sp);
-  void pushControl(bool enable, const std::string& reason);
-  // Swaps the pending items into `out` (cleared first); returns how many were dropped since the last call.
-  uint64_t take(std::vector<Item>& out);
-
- private:
-  static constexpr std::size_t kCapacity = 256;
-  void push(Item&& item);
-  std::mutex mutex_;
-  std::vector<Item> pending_;
-  uint64_t dropped_ = 0;
-};
+// Setpoints and controls in arrival order (common/drive: the same inbox for both drives).
+using DriveInbox = SetpointInbox<FieldSetpoint>;
 
 }  // namespace rotamag::drive

@@ -9,6 +9,7 @@
 #include <rotamag/msg/magnet.h>
 #include <rotamag/msg/magnetPubSubTypes.h>
 
+#include "rotamag/drive_core/setpoint_inbox.h"
 #include "rotamag/dds/node.h"
 #include "rotamag/motor_drive/magnet_setpoint.h"
 #include "rotamag/motor_drive/motor_drive.h"
@@ -33,28 +34,7 @@ class SimMotorPort : public MotorPort {
 MagnetSetpoint fromMsg(const msg::MagnetSetpoint& m);
 void toMsg(const MotorDriveStatus& s, msg::MagnetDriveStatus& out);
 
-// Setpoints and controls in arrival order, from the DDS threads to the loop thread.
-class MotorInbox {
- public:
-  struct Item {
-    bool is_control = false;
-    MagnetSetpoint setpoint;
-    bool enable = true;
-    std::string reason;
-  };
-
-  MotorInbox();
-  void pushSetpoint(const MagnetSetpoint& sp);
-  void pushControl(bool enable, const std::string& reason);
-  // Swaps the pending items into `out` (cleared first); returns how many were dropped since the last call.
-  uint64_t take(std::vector<Item>& out);
-
- private:
-  static constexpr std::size_t kCapacity = 256;
-  void push(Item&& item);
-  std::mutex mutex_;
-  std::vector<Item> pending_;
-  uint64_t dropped_ = 0;
-};
+// Setpoints and controls in arrival order (common/drive: the same inbox for both drives).
+using MotorInbox = SetpointInbox<MagnetSetpoint>;
 
 }  // namespace rotamag::motor
