@@ -25,6 +25,8 @@
 #include "rotamag/msg/coilPubSubTypes.h"
 #include "rotamag/msg/devicePubSubTypes.h"
 #include "rotamag/msg/healthPubSubTypes.h"
+#include "rotamag/msg/magnetPubSubTypes.h"
+#include "magnet_task_file.h"
 #include "rotamag/config/device_calibration.h"
 #include "rotamag/camera/camera_calibration.h"
 #include "solve_commands.h"
@@ -198,6 +200,17 @@ int run(int argc, char** argv) {
   status->add_option("--count", count, "print this many updates and exit");
 
   // calibrate
+  // magnet rig (seed ch.4-5): tasks for the field planner's magnet mode (docs/magnet.md)
+  auto* magnet = app.add_subcommand("magnet", "permanent-magnet rig: send a magnet task, or cancel it");
+  magnet->require_subcommand(1);
+  std::string magnet_task_file;
+  auto* magnet_task = magnet->add_subcommand("task", "send a magnet task from a YAML file (placement, axis, spin)");
+  magnet_task->add_option("file", magnet_task_file, "task YAML (docs/magnet.md)")->required()->check(CLI::ExistingFile);
+  auto* magnet_cancel = magnet->add_subcommand("cancel", "cancel the magnet task: the motor drive retracts");
+  std::string magnet_device;
+  magnet_cancel->add_option("--device", magnet_device, "device id (default: whatever task runs)");
+  for (auto* sub : {magnet_task, magnet_cancel}) sub->add_option("--wait", wait_s, "seconds to wait for the planner");
+
   auto* calibrate = app.add_subcommand("calibrate", "calibration routines");
   calibrate->require_subcommand(1);
   auto* cal_swimmer = calibrate->add_subcommand("swimmer",
@@ -298,6 +311,36 @@ int run(int argc, char** argv) {
       }
       return sendCommand<msg::PositionGoalPubSubType>(dds::topic::kPositionGoal, g,
                                                       *cancel ? "cancel" : "position goal", wait_s);
+    }
+    if (*magnet_task || *magnet_cancel) {
+      msg::MagnetTask t;
+      if (*magnet_task) {
+        const MagnetTaskSpec spec = loadMagnetTask(magnet_task_file);
+        t.device_id(spec.device_id);
+        t.placement(static_cast<msg::MagnetPlacement>(spec.placement));
+        t.field_axis(toMsg(spec.field_axis));
+        t.direction(toMsg(spec.direction));
+        for (const Vec3& p : spec.path) t.path().push_back(toMsg(p));
+        t.offset(toMsg(spec.offset));
+        for (const auto& [p, speed] : spec.trajectory) {
+          msg::MagnetWaypoint w;
+          w.position(toMsg(p));
+          w.speed(speed);
+          t.trajectory().push_back(w);
+        }
+        t.actuator_axis(toMsg(spec.actuator_axis));
+        t.distance(spec.distance);
+        t.spin_rate(spec.spin_rate);
+        t.profile(static_cast<msg::SpinProfile>(spec.profile));
+        t.allow_step_out(spec.allow_step_out);
+        t.duration(spec.duration);
+        t.enable(true);
+      } else {
+        t.device_id(magnet_device);
+        t.enable(false);
+      }
+      return sendCommand<msg::MagnetTaskPubSubType>(dds::topic::kMagnetTask, t,
+                                                    *magnet_task ? "magnet task" : "magnet cancel", wait_s);
     }
     if (*stop || *enable) {
       msg::DriveControl c;

@@ -4,6 +4,6 @@ add_library(rotamag_planner STATIC ${PLANNER_LIB_SOURCES})
 target_include_directories(rotamag_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
 target_link_libraries(rotamag_planner PUBLIC rotamag_core rotamag_config yaml-cpp)
 
-add_executable(rotamag-field-planner main.cpp)
+add_executable(rotamag-field-planner main.cpp magnet_adapter.cpp)
 target_link_libraries(rotamag-field-planner PRIVATE rotamag_planner rotamag_dds CLI11::CLI11 spdlog::spdlog)
 set_target_properties(rotamag-field-planner PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

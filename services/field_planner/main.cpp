@@ -17,7 +17,9 @@
 #include "rotamag/msg/coilPubSubTypes.h"
 #include "rotamag/msg/devicePubSubTypes.h"
 #include "rotamag/planner/field_planner.h"
+#include "rotamag/planner/magnet_planner_config.h"
 #include "rotamag/planner/planner_config.h"
+#include "magnet_adapter.h"
 
 namespace rotamag {
 namespace {
@@ -82,6 +84,12 @@ int run(int argc, char** argv) {
   app.add_option("--config", config_path, "planner YAML file");
   CLI11_PARSE(app, argc, argv);
 
+  try {
+    if (plannerRig(config_path) == "magnet") return runMagnetPlanner(config_path);
+  } catch (const std::exception& e) {
+    spdlog::error("field-planner: {}", e.what());
+    return 2;
+  }
   PlannerConfig config;
   try {
     config = loadPlannerConfig(config_path);

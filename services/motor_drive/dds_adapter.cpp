@@ -32,13 +32,19 @@ void SimMotorPort::writeCommand(const MagnetCommandData& cmd) {
   writer_.write(sample_);
 }
 
+static_assert(static_cast<int>(SpeedLaw::kConstant) == msg::SPEED_LAW_CONSTANT &&
+                  static_cast<int>(SpeedLaw::kLateralForce) == msg::SPEED_LAW_LATERAL_FORCE,
+              "SpeedLaw (motor drive) and msg::SpeedLaw (idl/magnet.idl) differ");
+
 MagnetSetpoint fromMsg(const msg::MagnetSetpoint& m) {
   MagnetSetpoint sp;
   sp.device_id = m.device_id().to_string();
   sp.position = dds::fromMsg(m.position());
   sp.rotation_axis = dds::fromMsg(m.rotation_axis());
   sp.angular_velocity = m.angular_velocity();
-  sp.speed_law = m.speed_law();
+  sp.speed_law = static_cast<uint8_t>(m.speed_law());  // out-of-range values are rejected by validate()
+  sp.device_position = dds::fromMsg(m.device_position());
+  sp.device_position_valid = m.device_position_valid();
   sp.enable = m.enable();
   return sp;
 }
@@ -55,7 +61,7 @@ void toMsg(const MotorDriveStatus& s, msg::MagnetDriveStatus& out) {
   out.spin_angle(s.spin_angle);
   out.spin_rate(s.spin_rate);
   out.requested_spin_rate(s.requested_spin_rate);
-  out.speed_law(static_cast<uint8_t>(s.speed_law));
+  out.speed_law(static_cast<msg::SpeedLaw>(s.speed_law));
   out.retracting(s.retracting);
   out.at_retract(s.at_retract);
   out.accepted_setpoints(s.accepted_setpoints);

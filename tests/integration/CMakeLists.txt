@@ -1,5 +1,5 @@
 # Multi-process integration tests: real service executables on a per-test DDS domain.
-add_library(rotamag_test_support STATIC support/service_process.cpp support/bench_stack.cpp)
+add_library(rotamag_test_support STATIC support/service_process.cpp support/bench_stack.cpp support/magnet_stack.cpp)
 target_include_directories(rotamag_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rotamag_test_support PUBLIC rotamag_dds rotamag_cli_lib rotamag_planner yaml-cpp)
 target_compile_definitions(rotamag_test_support PUBLIC
@@ -94,4 +94,16 @@ if(TARGET rotamag-motor-drive)
   target_link_libraries(integration_motor_drive PRIVATE rotamag_test_support GTest::gtest_main)
   add_dependencies(integration_motor_drive rotamag-motor-drive)
   rotamag_integration_test(integration_motor_drive MotorDriveProcess.FollowsSetpointsAndRetractsWhenTheStreamStops)
+endif()
+
+# The permanent-magnet rig: plant (magnet + rolling sphere), motor drive, field planner (rig: magnet).
+if(TARGET rotamag-motor-drive)
+  add_executable(integration_magnet_rig magnet_rig_test.cpp)
+  target_link_libraries(integration_magnet_rig PRIVATE rotamag_test_support GTest::gtest_main)
+  add_dependencies(integration_magnet_rig rotamag-plant-sim rotamag-motor-drive rotamag-field-planner)
+  foreach(t MagnetRig.RelativePlacementRollsTheSphereWithTheFieldAxisHeld MagnetRig.TrajectoryDetourKeepsTheFieldAxisAndTheSpeed
+            MagnetRig.PlannerKilledDriveRetracts)
+    rotamag_integration_test(integration_magnet_rig ${t})
+    set_tests_properties(integration_magnet_rig.${t} PROPERTIES RESOURCE_LOCK stack)
+  endforeach()
 endif()

@@ -80,7 +80,7 @@ TEST(MotorDriveProcess, FollowsSetpointsAndRetractsWhenTheStreamStops) {
     rdds::toMsg(p, sp.position());
     rdds::toMsg(Vec3::UnitX(), sp.rotation_axis());
     sp.angular_velocity(omega);
-    sp.speed_law(0);
+    sp.speed_law(msg::SPEED_LAW_CONSTANT);
     sp.enable(true);
     setpoints->write(sp);
   };

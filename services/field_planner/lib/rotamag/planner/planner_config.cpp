@@ -15,7 +15,9 @@ PlannerConfig loadPlannerConfig(const std::string& path) {
   const YamlReader r(path);
   if (root.IsNull()) throw ConfigError(path + ": empty file (needs at least 'devices')");
   if (!root.IsMap()) r.fail(root, "(top level)", "must be a map of keys");
-  r.onlyKeys(root, "", {"rate_hz", "active_device", "devices", "limits", "closed_loop"});
+  r.onlyKeys(root, "", {"rig", "rate_hz", "active_device", "devices", "limits", "closed_loop"});
+  if (r.string(root, "", "rig", "coils") != "coils")
+    r.fail(root["rig"], "rig", "must be 'coils' here (a magnet rig's planner file is read by loadMagnetPlannerConfig)");
   // Every number here is a rate, a limit or a gain: finite and > 0 (r.positive). An absent section keeps all its
   // defaults.
   c.rate_hz = r.positive(root, "", "rate_hz", c.rate_hz);

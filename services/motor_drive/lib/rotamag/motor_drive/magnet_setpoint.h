@@ -15,6 +15,8 @@ struct MagnetSetpoint {
   Vec3 rotation_axis = Vec3::UnitX();  // unit axis the dipole rotates about (world, ch.4)
   double angular_velocity = 0;         // signed spin rate about rotation_axis [rad/s]; for speed_law 1 the mean rate
   uint8_t speed_law = 0;               // SpeedLaw
+  Vec3 device_position = Vec3::Zero(); // the device (world) [m]: the law's theta is measured toward it (ch.5 fig.2)
+  bool device_position_valid = false;  // false: the configured speed_law.device_direction is used
   bool enable = true;                  // false = stop spinning and retract
 };
 

@@ -128,7 +128,12 @@ std::string MotorAllocator::validate(const MagnetSetpoint& sp) const {
     return "position " + vec(sp.position) + " m is " + num(clearance) + " m from the device workspace (min_clearance " +
            num(config_.min_clearance) + " m): the magnet must not enter the device's space";
   if (sp.speed_law == static_cast<uint8_t>(SpeedLaw::kLateralForce)) {
-    const Vec3 d = config_.law_device_direction.normalized();
+    if (sp.device_position_valid && !sp.device_position.allFinite())
+      return "device_position not finite " + vec(sp.device_position);
+    if (sp.device_position_valid && (sp.device_position - sp.position).norm() < 1e-3)
+      return "device_position " + vec(sp.device_position) + " is at the magnet's centre";
+    const Vec3 d = sp.device_position_valid ? Vec3((sp.device_position - sp.position).normalized())
+                                            : Vec3(config_.law_device_direction.normalized());
     if (std::abs(d.dot(sp.rotation_axis.normalized())) > std::cos(10.0 * kPi / 180.0))
       return "speed_law 1 needs the device direction " + vec(d) +
              " at least 10 deg off the rotation axis (ch.5: the device lies in the spin plane)";
@@ -150,6 +155,8 @@ drive::Grant MotorAllocator::apply(const MagnetSetpoint& sp) {
   target_omega_ = sp.angular_velocity;
   law_ = static_cast<SpeedLaw>(sp.speed_law);
   k_hat_ = law_ == SpeedLaw::kLateralForce ? lawGainForMeanRate(sp.angular_velocity) : 0.0;
+  law_device_valid_ = sp.device_position_valid;
+  law_device_position_ = sp.device_position;
   retracting_ = false;
   return {};
 }
@@ -177,7 +184,8 @@ double MotorAllocator::lawAngle() const {
   // Spin angle at which the dipole points along the device direction projected onto the spin plane (holder
   // frame), then theta = phi - phi0 (ch.5 fig.2: theta = 0 with M toward the device).
   const Vec3 a = rotationAxis();
-  Vec3 d = config_.law_device_direction.normalized();
+  Vec3 d = law_device_valid_ ? Vec3((law_device_position_ - servo_.position()).normalized())
+                             : Vec3(config_.law_device_direction.normalized());
   d -= d.dot(a) * a;
   if (d.norm() < 1e-9) return phi_;  // degenerate (validated against for the law); any reference
   const Vec3 d_l = q_.conjugate() * d.normalized();

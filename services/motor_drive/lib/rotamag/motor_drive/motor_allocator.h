@@ -103,6 +103,8 @@ class MotorAllocator : public drive::SetpointAllocator<MagnetSetpoint> {
 
   const MotorDriveConfig& config_;
   const Vec3 spin_axis_l_;    // holder frame, unit
+  bool law_device_valid_ = false;       // the law's reference: the device's position (from the setpoint) ...
+  Vec3 law_device_position_ = Vec3::Zero();  // ... or, without one, the configured device direction
   const Vec3 moment_perp_l_;  // holder frame, unit, perpendicular to spin_axis_l_
   PoseServo servo_;
   Quat q_ = Quat::Identity();
