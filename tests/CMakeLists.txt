@@ -22,6 +22,14 @@ foreach(area_dir ${ROTAMAG_UNIT_AREAS})
   endif()
 endforeach()
 
+# unit_magnet also runs the `rotamag` CLI as a process and loads deploy/config files (test_magnet_solve_json.cpp,
+# test_dipole_calibration.cpp).
+if(TARGET unit_magnet AND TARGET rotamag)
+  add_dependencies(unit_magnet rotamag)
+  target_compile_definitions(unit_magnet PRIVATE ROTAMAG_TEST_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+                                                 ROTAMAG_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
+
 # Architecture checks (cmake -P scripts, nothing to build): tests/architecture/.
 add_subdirectory(architecture)
 

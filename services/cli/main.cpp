@@ -1,5 +1,6 @@
 // rotamag: the operator CLI. Velocity commands, stop/enable, a live view of device and drive state,
-// the seed ch.2 sec.4.3 swimmer calibration, and scriptable calculators (`rotamag solve ...`).
+// the seed ch.2 sec.4.3 swimmer calibration, the ch.4 dipole calibration, and scriptable calculators
+// (`rotamag solve ...`, docs/cli.md).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +18,8 @@
 #include "axis_response.h"
 #include "calibrate_swimmer.h"
 #include "dds_experiment.h"
+#include "dipole_calibration.h"
+#include "magnet_solve.h"
 #include "model_calibration.h"
 #include "rotamag/config/coil_config.h"
 #include "rotamag/dds/msg_convert.h"
@@ -35,10 +38,11 @@ namespace {
 
 using dds::toMsg;
 
-int runSolve(const std::string& what) {
+// JSON on stdin -> JSON on stdout; on any error a message on stderr, nothing on stdout, exit 2.
+int runSolve(const std::string& what, nlohmann::json (*solve)(const nlohmann::json&)) {
   try {
     nlohmann::json in = nlohmann::json::parse(std::cin);
-    nlohmann::json out = what == "helical-velocity" ? solveHelicalVelocityJson(in) : solveSwimmerResistanceJson(in);
+    nlohmann::json out = solve(in);
     std::cout << out.dump(2) << std::endl;
     return 0;
   } catch (const nlohmann::json::exception& e) {
@@ -150,6 +154,8 @@ int run(int argc, char** argv) {
   solve->require_subcommand(1);
   auto* solve_hv = solve->add_subcommand("helical-velocity", "seed ch.2 sec.3: velocity -> rotation axis and speed");
   auto* solve_sr = solve->add_subcommand("swimmer-resistance", "seed ch.2 sec.2: helix (+head) 6-DOF resistance");
+  std::vector<std::pair<CLI::App*, const MagnetCalculator*>> solve_magnet;
+  for (const MagnetCalculator& c : magnetCalculators()) solve_magnet.emplace_back(solve->add_subcommand(c.name, c.help), &c);
 
   // velocity
   auto* velocity = app.add_subcommand("velocity", "command a world-frame velocity to a device");
@@ -242,6 +248,23 @@ int run(int argc, char** argv) {
   cal_axis->add_flag("--poses", axis_poses, "measure x_h with localized poses instead of ground truth");
   cal_axis->add_option("--out", out_path, "write here instead of updating --calibration");
 
+  auto* cal_dipole = calibrate->add_subcommand("dipole",
+      "seed ch.4 sec. III: least-squares point-dipole moment of the actuator magnet from field samples (CSV)");
+  std::string dipole_samples, dipole_line = "axial";
+  std::vector<double> dipole_direction;
+  cal_dipole->add_option("--samples", dipole_samples,
+                         "CSV with header x,y,z,bx,by,bz (position rel. to the magnet centre [m], B [T]) or r,b "
+                         "(distance [m], |B| [T] on one line)")
+      ->required()->check(CLI::ExistingFile);
+  cal_dipole->add_option("--out", out_path, "YAML to write: moment, moment_direction (a rotating_dipole entry)");
+  cal_dipole->add_option("--direction", dipole_direction,
+                         "known moment direction x,y,z: fit |m| along it (x,y,z samples) or write it (r,b samples)")
+      ->expected(3)->delimiter(',');
+  cal_dipole->add_option("--line", dipole_line,
+                         "r,b samples: 'axial' (on the spin axis, across the moment: the seed's protocol) or "
+                         "'along-moment'")
+      ->check(CLI::IsMember({"axial", "along-moment"}));
+
   // calibrate-camera: OpenCV checkerboard calibration -> the camera YAML the localization reads.
   auto* cal_camera = app.add_subcommand("calibrate-camera",
       "calibrate a camera from checkerboard images (cv::calibrateCamera) and write its YAML");
@@ -258,8 +281,22 @@ int run(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    if (*solve_hv) return runSolve("helical-velocity");
-    if (*solve_sr) return runSolve("swimmer-resistance");
+    if (*solve_hv) return runSolve("helical-velocity", solveHelicalVelocityJson);
+    if (*solve_sr) return runSolve("swimmer-resistance", solveSwimmerResistanceJson);
+    for (const auto& [sub, calc] : solve_magnet)
+      if (*sub) return runSolve(calc->name, calc->solve);
+    if (*cal_dipole) {
+      DipoleCalibrationOptions o;
+      if (!dipole_direction.empty()) o.direction = Vec3(dipole_direction[0], dipole_direction[1], dipole_direction[2]);
+      o.line = dipole_line == "along-moment" ? DipoleLine::kAlongMoment : DipoleLine::kAcrossMoment;
+      const DipoleCalibration c = calibrateDipole(loadDipoleSamplesCsv(dipole_samples), o);
+      std::cout << dipoleCalibrationReport(c);
+      if (!out_path.empty()) {
+        saveDipoleCalibration(c, out_path, dipole_samples);
+        std::cout << "wrote " << out_path << std::endl;
+      }
+      return 0;
+    }
     if (*velocity) {
       Vec3 vel(v[0], v[1], v[2]);
       if (mm) vel *= 1e-3;
