@@ -2,7 +2,8 @@
 // as minus the gradient of the dipole's scalar potential, the force as the gradient of the energy, forward-map
 // round trips, brute-force sampling over a revolution, finite differences of h(t), the integrated device phase,
 // quadrature of the spin law and an independent integration of its reduced lag equation; the seed's numbers
-// (fig.2(b) positions, the fields at 100 mm of fig.5, f ≈ 0.41 K); bad input; and the `rotamag` binary.
+// (fig.2(b) positions, the fields at 100 mm of fig.5, f ≈ 0.41 K, ch.5's lateral force of 94.3-100 %, eq 22's
+// zero mean force); bad input; and the `rotamag` binary.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -90,6 +91,41 @@ TEST(MagnetSolveJson, DipoleForceIsTheGradientOfTheEnergy) {
     }
     const Vec3 f = vec(solveDipoleForceJson({{"moment", arr(m_a)}, {"device_moment", arr(m_d)}, {"position", arr(p)}})["force"]);
     EXPECT_LT((f - f_fd).norm(), 1e-7 * f.norm() + 1e-15);
+  }
+}
+
+TEST(MagnetSolveJson, DipoleForceSeedLateralForceAndEq22) {
+  // Ch.5 fig.2 frame, device 90° behind the field: the force is lateral (-y for a positive spin about +x), never
+  // attractive, and its magnitude stays within 94.3-100 % of 3 mu0 |m||M| / (4 pi d^4) (ch.5 eq 4 and text).
+  const double md = 0.05, mm = 12.6, d = 0.09;
+  const double f0 = 3 * kMu0 * md * mm / (4 * kPi * std::pow(d, 4));
+  double lo = 1e300, hi = 0;
+  for (double th = 0; th < 2 * kPi; th += 0.01) {
+    const Vec3 m_a = mm * Vec3(0, -std::sin(th), std::cos(th));
+    const Vec3 b = vec(field(m_a, Vec3(0, 0, d))["flux_density"]);
+    const double phi = std::atan2(b.y(), b.z()) - 0.5 * kPi;
+    const Vec3 m_d = md * Vec3(0, std::sin(phi), std::cos(phi));
+    const Vec3 f = vec(solveDipoleForceJson({{"moment", arr(m_a)}, {"device_moment", arr(m_d)}, {"position", {0, 0, d}}})["force"]);
+    EXPECT_LT(std::abs(f.x()) + std::abs(f.z()), 1e-12 * f0);
+    EXPECT_LT(f.y(), 0.0);
+    lo = std::min(lo, f.norm() / f0);
+    hi = std::max(hi, f.norm() / f0);
+  }
+  EXPECT_NEAR(lo, 0.943, 0.0005);
+  EXPECT_NEAR(hi, 1.0, 1e-9);
+  // Ch.4 eq 22: a device that stays still while the magnet turns feels no mean force over a revolution.
+  std::mt19937 g(908);
+  for (int i = 0; i < 20; ++i) {
+    const Vec3 w_a = randomUnit(g), m_d = 0.25 * randomUnit(g), p = 0.1 * randomUnit(g);
+    Vec3 mean = Vec3::Zero(), peak = Vec3::Zero();
+    const int n = 64;
+    for (int k = 0; k < n; ++k) {
+      const Vec3 f = vec(solveDipoleForceJson({{"moment", arr(spinningMoment(w_a, 12.7, 2 * kPi * k / n))},
+                                               {"device_moment", arr(m_d)}, {"position", arr(p)}})["force"]);
+      mean += f / n;
+      peak = peak.cwiseMax(f.cwiseAbs());
+    }
+    EXPECT_LT(mean.norm(), 1e-14 * peak.norm());
   }
 }
 
