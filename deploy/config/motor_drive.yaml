@@ -1,6 +1,7 @@
 # Actuator-motor drive (rotamag-motor-drive): magnet setpoints -> magnet commands. docs/drive.md "Motor drive".
 # SI units (m, s, rad, rad/s); every key is optional (defaults as below), unknown keys are errors.
-port: sim                  # sim: rotamag/magnet/command to the plant simulator (the only port so far)
+port: sim                  # sim: rotamag/magnet/command to the plant simulator | canopen: CiA 402 spin motor
+                           # over SocketCAN + robot arm (section canopen below; docs/drive.md "canopen port")
 rate_hz: 1000              # loop rate = rotamag/magnet/command rate
 status_rate_hz: 50         # rotamag/magnet/drive_status
 watchdog_timeout: 0.5      # [s] no valid setpoint for this long while running -> spin to zero and retract
@@ -31,3 +32,22 @@ retract:                   # the safe state: no spin, here (a stopped magnet pul
 
 speed_law:                 # speed_law 1 (ch.5 eq 3): direction from the magnet to the device, projected onto the
   device_direction: [0, 0, -1]        # spin plane (MagnetSetpoint carries no device position)
+
+canopen:                   # port: canopen only (read and validated always). Fixed PDO mapping: docs/drive.md
+  interface: can0          # SocketCAN interface (ip link set can0 up type can bitrate 1000000)
+  node_id: 1               # CANopen node of the spin motor's servo drive, 1..127
+  mode: csv                # csv: cyclic synchronous velocity (0x6060 = 9) | pv: profile velocity (3)
+  configure_pdos: true     # write the fixed PDO mapping by SDO at start (false: the drive already holds it)
+  encoder_counts_per_rev: 16384   # 0x6064 position increments per magnet revolution (after any gearing)
+  encoder_offset: 0        # 0x6064 counts at spin angle 0 (the dipole along magnet.moment_direction)
+  velocity_units_per_count: 1     # 0x60FF / 0x606C units per (count/s)
+  following_error_window: 0.5     # [rad] commanded vs measured spin angle ...
+  following_error_time: 0.05      # [s] ... beyond the window this long -> fault
+  feedback_timeout: 0.02   # [s] no TPDO1 this long -> fault (>= 2 loop periods)
+  heartbeat_period: 0.1    # [s] the drive's heartbeat producer time (0x1017)
+  heartbeat_timeout: 0.3   # [s] no heartbeat this long -> fault (0 = not monitored)
+  enable_timeout: 1.0      # [s] start-up, enable sequence or fault reset must complete within this
+  sdo_timeout: 0.05        # [s] per SDO write at start-up
+  quick_stop_deceleration: 1000   # [rad/s^2] 0x6085 (>= limits.max_spin_acceleration)
+  profile_acceleration: 500       # [rad/s^2] pv only: 0x6083/0x6084 (>= limits.max_spin_acceleration)
+  arm: none                # the robot arm: none = fixed mount (the only arm of this build; robot_arm.h)

@@ -16,8 +16,11 @@
 #include "rotamag/dds/node.h"
 #include "rotamag/dds/sim_clock.h"
 #include "rotamag/drive_core/loop_timing.h"
+#include "rotamag/motor_drive/canopen_motor_port.h"
 #include "rotamag/motor_drive/motor_config.h"
 #include "rotamag/motor_drive/motor_drive.h"
+#include "rotamag/motor_drive/robot_arm.h"
+#include "rotamag/motor_drive/socketcan_transport.h"
 
 namespace {
 
@@ -59,9 +62,28 @@ int run(int argc, char** argv) {
   rdds::ServiceClock clock(node);  // model time when ROTAMAG_CLOCK=sim (the plant's lock-step), else the wall
   auto command_writer = node.makeWriter<msg::MagnetCommandPubSubType>(rdds::topic::kMagnetCommand, "stream");
   auto status_writer = node.makeWriter<msg::MagnetDriveStatusPubSubType>(rdds::topic::kMagnetDriveStatus, "stream");
-  // The only port of this build (config validation says so); a real motor/robot port plugs in here
-  // (motor_port.h). A measuring port would publish rotamag/magnet/state; the sim port does not measure.
-  auto port = std::make_unique<SimMotorPort>(*command_writer, cfg.retract_position);
+  // The port factory (motor_port.h): sim = commands to the plant; canopen = a CiA 402 spin axis on SocketCAN and
+  // the arm (docs/drive.md "canopen port"). The drive logic below never asks which one it has.
+  std::unique_ptr<CanTransport> can;
+  std::unique_ptr<RobotArm> arm;
+  std::unique_ptr<MotorPort> port;
+  if (cfg.port == "canopen") {
+    if (clock.simulated()) {
+      spdlog::error("[motor_drive] port canopen drives hardware: it runs on the wall clock, not ROTAMAG_CLOCK=sim");
+      return 2;
+    }
+    try {
+      can = std::make_unique<SocketCanTransport>(cfg.can_interface);
+    } catch (const std::exception& e) {
+      spdlog::error("[motor_drive] port canopen: {}", e.what());
+      return 2;
+    }
+    arm = std::make_unique<FixedMount>();  // cfg.arm == "none" (validated)
+    port = std::make_unique<CanopenMotorPort>(cfg.canopen, *can, *arm, cfg.retract_position,
+                                              [&clock] { return clock.get().now(); });
+  } else {
+    port = std::make_unique<SimMotorPort>(*command_writer, cfg.retract_position);
+  }
   MotorDrive drive(cfg, *port);
 
   MotorInbox inbox;
@@ -219,6 +241,8 @@ int run(int argc, char** argv) {
   setpoint_reader.reset();
   control_reader.reset();
   port.reset();
+  arm.reset();
+  can.reset();
   command_writer.reset();
   status_writer.reset();
   return 0;

@@ -61,7 +61,7 @@ double worstCaseRetractTime(const MotorDriveConfig& c) {
 }
 
 void validate(const MotorDriveConfig& c, const std::string& src) {
-  check(c.port == "sim", src, "port", "must be sim (the only port of this build; got '" + c.port + "')");
+  check(c.port == "sim" || c.port == "canopen", src, "port", "must be sim or canopen (got '" + c.port + "')");
   check(std::isfinite(c.rate_hz) && c.rate_hz >= 10 && c.rate_hz <= 20000, src, "rate_hz",
         "must be in [10, 20000] Hz (got " + num(c.rate_hz) + ")");
   check(std::isfinite(c.status_rate_hz) && c.status_rate_hz > 0 && c.status_rate_hz <= c.rate_hz, src,
@@ -102,6 +102,21 @@ void validate(const MotorDriveConfig& c, const std::string& src) {
         "retract.position", "must lie inside the workspace box (got " + vec(r) + ")");
   check(deviceClearance(c, r) >= c.min_clearance, src, "retract.position",
         "is " + num(deviceClearance(c, r)) + " m from the device workspace (min_clearance " + num(c.min_clearance) + ")");
+  {  // the canopen section, checked whichever port is chosen (a bad value is an error even while unused)
+    check(!c.can_interface.empty() && c.can_interface.size() < 16, src, "canopen.interface",
+          "must be a network interface name of 1..15 characters (got '" + c.can_interface + "')");
+    check(c.arm == "none", src, "canopen.arm", "must be none (a fixed mount: the only arm of this build; got '" + c.arm + "')");
+    const std::string why = cia402ConfigError(c.canopen);  // "<key>: <reason>"
+    if (!why.empty()) throw ConfigError(src + ": canopen." + why);
+    check(c.canopen.feedback_timeout >= 2.0 / c.rate_hz, src, "canopen.feedback_timeout",
+          "must be >= 2 loop periods (one TPDO1 per cycle; got " + num(c.canopen.feedback_timeout) + " s)");
+    check(c.canopen.quick_stop_deceleration >= c.max_spin_acceleration, src, "canopen.quick_stop_deceleration",
+          "must be >= limits.max_spin_acceleration (a quick stop is no softer than a normal stop; got " +
+              num(c.canopen.quick_stop_deceleration) + ")");
+    check(c.canopen.mode != kModeProfileVelocity || c.canopen.profile_acceleration >= c.max_spin_acceleration, src,
+          "canopen.profile_acceleration",
+          "must be >= limits.max_spin_acceleration in pv (the drive's ramp would lag the command into a following error)");
+  }
   positive(c.shutdown_ramp_time, "shutdown_ramp_time");
   const double worst = worstCaseRetractTime(c);
   check(c.shutdown_ramp_time >= worst, src, "shutdown_ramp_time",
@@ -119,7 +134,7 @@ MotorDriveConfig loadMotorDriveConfig(const std::string& path) {
   if (!root.IsMap()) r.fail(root, "(top level)", "must be a map of keys");
   r.onlyKeys(root, "",
              {"port", "rate_hz", "status_rate_hz", "watchdog_timeout", "shutdown_ramp_time", "start_enabled", "magnet",
-              "limits", "workspace", "retract", "speed_law"});
+              "limits", "workspace", "retract", "speed_law", "canopen"});
   c.port = r.string(root, "", "port", c.port);
   c.rate_hz = r.number(root, "", "rate_hz", c.rate_hz);
   c.status_rate_hz = r.number(root, "", "status_rate_hz", c.status_rate_hz);
@@ -162,6 +177,40 @@ MotorDriveConfig loadMotorDriveConfig(const std::string& path) {
     const YAML::Node n = root["speed_law"];
     r.onlyKeys(n, "speed_law", {"device_direction"});
     c.law_device_direction = r.vec3(n, "speed_law", "device_direction", c.law_device_direction);
+  }
+  if (r.has(root, "canopen")) {
+    const YAML::Node n = root["canopen"];
+    const char* k = "canopen";
+    r.onlyKeys(n, k,
+               {"interface", "node_id", "mode", "configure_pdos", "encoder_counts_per_rev", "encoder_offset",
+                "velocity_units_per_count", "following_error_window", "following_error_time", "feedback_timeout",
+                "heartbeat_period", "heartbeat_timeout", "enable_timeout", "sdo_timeout", "quick_stop_deceleration",
+                "profile_acceleration", "arm"});
+    Cia402Config& a = c.canopen;
+    c.can_interface = r.string(n, k, "interface", c.can_interface);
+    a.node_id = r.integer(n, k, "node_id", a.node_id, 1, 127);
+    const std::string mode = r.string(n, k, "mode", a.mode == kModeProfileVelocity ? "pv" : "csv");
+    if (mode == "csv") {
+      a.mode = kModeCyclicSynchronousVelocity;
+    } else if (mode == "pv") {
+      a.mode = kModeProfileVelocity;
+    } else {
+      r.fail(n["mode"], "canopen.mode", "must be csv (cyclic synchronous velocity) or pv (profile velocity), got '" + mode + "'");
+    }
+    a.configure_pdos = r.boolean(n, k, "configure_pdos", a.configure_pdos);
+    a.counts_per_rev = r.number(n, k, "encoder_counts_per_rev", a.counts_per_rev);
+    a.encoder_offset = r.number(n, k, "encoder_offset", a.encoder_offset);
+    a.velocity_units_per_count = r.number(n, k, "velocity_units_per_count", a.velocity_units_per_count);
+    a.following_error_window = r.number(n, k, "following_error_window", a.following_error_window);
+    a.following_error_time = r.number(n, k, "following_error_time", a.following_error_time);
+    a.feedback_timeout = r.number(n, k, "feedback_timeout", a.feedback_timeout);
+    a.heartbeat_period = r.number(n, k, "heartbeat_period", a.heartbeat_period);
+    a.heartbeat_timeout = r.number(n, k, "heartbeat_timeout", a.heartbeat_timeout);
+    a.enable_timeout = r.number(n, k, "enable_timeout", a.enable_timeout);
+    a.sdo_timeout = r.number(n, k, "sdo_timeout", a.sdo_timeout);
+    a.quick_stop_deceleration = r.number(n, k, "quick_stop_deceleration", a.quick_stop_deceleration);
+    a.profile_acceleration = r.number(n, k, "profile_acceleration", a.profile_acceleration);
+    c.arm = r.string(n, k, "arm", c.arm);
   }
   validate(c, path);
   return c;

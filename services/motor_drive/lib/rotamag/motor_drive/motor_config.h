@@ -4,12 +4,13 @@
 #include <string>
 
 #include "rotamag/drive_core/drive_core.h"
+#include "rotamag/motor_drive/cia402_axis.h"
 #include "rotamag/util/types.h"
 
 namespace rotamag::motor {
 
 struct MotorDriveConfig {
-  std::string port = "sim";            // sim (rotamag/magnet/command); a real motor/robot port is a later seam
+  std::string port = "sim";            // sim (rotamag/magnet/command) | canopen (CiA 402 spin axis + robot arm)
   double rate_hz = 1000;               // loop rate = rotamag/magnet/command rate
   double status_rate_hz = 50;          // rotamag/magnet/drive_status rate
   double watchdog_timeout = 0.5;       // [s] no valid setpoint for this long while running -> retract
@@ -42,6 +43,11 @@ struct MotorDriveConfig {
   // ch.5 law: direction from the magnet to the device (world), projected onto the spin plane. MagnetSetpoint
   // carries no device position; the device lies below the magnet by default.
   Vec3 law_device_direction = -Vec3::UnitZ();
+
+  // port: canopen (docs/drive.md "canopen port"): the CAN interface, the spin axis and the arm.
+  std::string can_interface = "can0";
+  Cia402Config canopen;
+  std::string arm = "none";             // none: fixed mount (the only arm of this build; robot_arm.h is the seam)
 
   drive::DriveCoreConfig coreConfig() const;
 };
