@@ -1,7 +1,10 @@
-// Real-time factor of the plant model (services/plant_sim/lib): 10 s of model time, the shipped plant.yaml
-// (one seed swimmer, axis vertical), a 5 mT field rotating about z at 20 rad/s commanded every 1 ms with its
-// current rates (as the coil-current drive does), outputs read every 1 ms, unpaced.
-//   realtime_factor = model seconds per wall second.
+// Real-time factor of the plant model (services/plant_sim/lib), unpaced, realtime_factor = model seconds per wall
+// second:
+//  - coil rig: 10 s of model time, the shipped plant.yaml (one seed swimmer, axis vertical), a 5 mT field rotating
+//    about z at 20 rad/s commanded every 1 ms with its current rates (as the coil-current drive does);
+//  - magnet rig: 10 s of model time, the shipped plant_magnet.yaml (ch.4's rolling sphere on the floor under the
+//    rotating actuator magnet, point-dipole field), the magnet held at its configured pose and spun about x at
+//    1.5 rad/s (below ch.4 eq 20's 1.96 rad/s there), commanded every 1 ms as the motor drive does.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -52,6 +55,43 @@ void BM_PlantRealTimeFactor(benchmark::State& state) {
   state.counters["z_travel_mm"] = z_travel * 1e3;
 }
 BENCHMARK(BM_PlantRealTimeFactor)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+const PlantModel& magnetModel() {
+  static const PlantModel model(loadPlantConfig(configPath("plant_magnet.yaml")));
+  return model;
+}
+
+void BM_MagnetPlantRealTimeFactor(benchmark::State& state) {
+  const PlantModel& model = magnetModel();
+  const double omega = 1.5, model_time = 10.0;
+  const int steps = static_cast<int>(std::lround(model_time / model.config().integration.step));
+  SimulatorStats last;
+  double travel = 0.0;
+  for (auto _ : state) {
+    PlantSimulator sim(model);
+    if (!sim.hasCommandedMagnet()) {
+      state.SkipWithError("plant_magnet.yaml has no commanded rotating_dipole");
+      return;
+    }
+    const MagnetSnapshot start = sim.magnet();
+    const Vec3 p0 = sim.device(0).position;
+    for (int k = 0; k < steps; ++k) {
+      const double t = sim.time();
+      sim.setMagnetCommand(start.state.position, start.state.orientation, omega * t, omega, true);
+      sim.step();
+      benchmark::DoNotOptimize(sim.device(0));
+    }
+    travel = (sim.device(0).position - p0).head<2>().norm();
+    last = sim.stats();
+  }
+  state.counters["realtime_factor"] =
+      benchmark::Counter(model_time * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["cvode_steps"] = static_cast<double>(last.cvode_steps);
+  state.counters["rhs_evals"] = static_cast<double>(last.rhs_evaluations);
+  state.counters["reinits"] = static_cast<double>(last.reinits);
+  state.counters["roll_mm"] = travel * 1e3;
+}
+BENCHMARK(BM_MagnetPlantRealTimeFactor)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // One right-hand-side evaluation (three channels, exact loop field and gradient, 6x6 mobility).
 void BM_PlantDerivative(benchmark::State& state) {
