@@ -78,6 +78,10 @@ class FakeCia402Drive : public CanTransport {
     state_ = Cia402State::kFault;
     velocity_ = 0;
   }
+  void dropPowerStage() {  // e.g. safe torque off: Switch on disabled without a fault
+    state_ = Cia402State::kSwitchOnDisabled;
+    velocity_ = 0;
+  }
   void setStalled(bool s) { stalled_ = s; }            // the rotor does not turn (jammed, no torque)
   void setMuteTpdo(bool m) { mute_tpdo_ = m; }         // no feedback (cable, node hung)
   void setMuteHeartbeat(bool m) { mute_hb_ = m; }

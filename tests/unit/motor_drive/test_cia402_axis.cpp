@@ -297,6 +297,24 @@ TEST(Cia402, ShortExcursionBeyondTheWindowDoesNotTrip) {
   EXPECT_FALSE(rig.axis.faulted()) << rig.axis.faultReason();
 }
 
+TEST(Cia402, LeavingOperationEnabledUnaskedIsAFaultNotASilentReEnable) {
+  AxisRig rig;
+  ASSERT_GT(rig.runUntilEnabled(200, 15.0), 0);
+  rig.run(100, true, 15.0);
+  rig.drive.dropPowerStage();
+  rig.run(2, true, 15.0);
+  ASSERT_TRUE(rig.axis.faulted());
+  EXPECT_NE(rig.axis.faultReason().find("left Operation enabled"), std::string::npos) << rig.axis.faultReason();
+  rig.drive.clearLogs();
+  rig.run(500, true, 15.0);
+  for (const auto& r : rig.drive.rpdos()) {
+    EXPECT_EQ(r.controlword, cw::kQuickStop);  // no shutdown / switch on / enable without the reset
+    EXPECT_EQ(r.target_velocity, 0);
+  }
+  EXPECT_EQ(rig.drive.state(), Cia402State::kSwitchOnDisabled);
+  // A disable asked for by the master is not such a fault (DisabledAxisSendsQuickStop... below).
+}
+
 TEST(Cia402, FeedbackTimeoutFaults) {
   Cia402Config c;
   c.feedback_timeout = 0.02;

@@ -202,6 +202,7 @@ void Cia402Axis::trip(const std::string& why) {
   beyond_ = false;
   sdo_waiting_ = false;
   reset_pending_ = false;
+  was_enabled_ = false;
 }
 
 void Cia402Axis::requestFaultReset() {
@@ -325,6 +326,14 @@ void Cia402Axis::supervise(double now, bool enable, double /*spin_angle*/) {
   }
 
   const bool enabled = state() == AxisState::kEnabled;
+  if (enable && was_enabled_ && !enabled) {
+    // Not asked to: a power stage lost under way (safe torque off, under-voltage) or a mode change. Re-enabling
+    // by itself would step the motor to the full commanded rate; it is a fault.
+    trip(std::string("the drive left Operation enabled by itself (now ") + stateName(drive_state_) +
+         ", mode display " + std::to_string(mode_display_) + ")");
+    return;
+  }
+  was_enabled_ = enable && enabled;
   if (enabled || !enable) phase_since_ = now;
   if (enable && !enabled && now - phase_since_ > config_.enable_timeout) {
     trip(std::string(reset_pending_ ? "fault reset not accepted" : "Operation enabled not reached") + " within " +

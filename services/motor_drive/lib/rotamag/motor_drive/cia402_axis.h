@@ -18,7 +18,8 @@
 // statusword Fault / Fault reaction active, an EMCY with a non-zero error code, the following error
 // |(phi_cmd - phi_cmd0) - (phi_meas - phi_meas0)| > following_error_window for longer than following_error_time
 // while Operation enabled (phi_*0 latched on entering it: velocity mode does not fix the absolute phase), no
-// TPDO1 for feedback_timeout, no heartbeat for heartbeat_timeout or a heartbeat that is not "operational",
+// TPDO1 for feedback_timeout, leaving Operation enabled while asked to run (safe torque off, under-voltage),
+// no heartbeat for heartbeat_timeout or a heartbeat that is not "operational",
 // an SDO abort or timeout, not reaching Operation enabled within enable_timeout, a failed send. While faulted
 // or not enabled, every cycle sends controlword quick stop (0x0002) with target velocity 0. The reset restarts
 // from NMT, and if the drive itself is in Fault sends the controlword bit 7 rising edge (0x0000 then 0x0080).
@@ -151,6 +152,7 @@ class Cia402Axis {
   double sdo_sent_at_ = 0;
   double phase_since_ = 0;       // start of the present start-up / enable / reset phase
   bool enable_wanted_ = false;
+  bool was_enabled_ = false;     // enabled as asked at the last cycle
 
   Cia402State drive_state_ = Cia402State::kUnknown;
   uint8_t mode_display_ = 0;
