@@ -4,7 +4,9 @@
 //     the magnet circling the device workspace (radius 50 mm, 0.1 rad/s) with a turning rotation axis, spinning
 //     at 5 Hz; for the last tenth of every second the ch.5 law (mean 7.5 rad/s) instead. Period error p50/p99/max, wake latency, overruns, tick
 //     compute time.
-//  2. Google Benchmark: one tick (constant spin, ch.5 law, pose moving), setpoint application.
+//  2. Google Benchmark: one tick (constant spin, ch.5 law, pose moving), setpoint application, and one tick on
+//     the canopen port (CiA 402 master: receive, supervise, RPDO1 + SYNC) against the unit tests' scripted drive
+//     (whose own cost, answering SYNC with two TPDOs, is included).
 // Options: --loop-seconds=S (default 5, 0 skips part 1), --realtime (try SCHED_FIFO), plus Google Benchmark's.
 #include <benchmark/benchmark.h>
 
@@ -16,7 +18,10 @@
 #include <string>
 #include <vector>
 
+#include "../unit/motor_drive/cia402_fake_drive.h"  // the scripted CiA 402 drive of the unit tests
 #include "rotamag/drive_core/loop_timing.h"
+#include "rotamag/motor_drive/canopen_motor_port.h"
+#include "rotamag/motor_drive/robot_arm.h"
 #include "rotamag/motor_drive/motor_drive.h"
 #include "rotamag/motor_drive/recording_motor_port.h"
 
@@ -124,6 +129,29 @@ BENCHMARK(BM_MotorTickLateralLaw);
 
 void BM_MotorTickPoseMoving(benchmark::State& state) { tickBench(state, 0, true); }
 BENCHMARK(BM_MotorTickPoseMoving);
+
+void BM_MotorTickCanopenPort(benchmark::State& state) {
+  MotorDriveConfig cfg;
+  cfg.port = "canopen";
+  test::ManualClock clock;
+  test::FakeCia402Drive bus(cfg.canopen.node_id, clock);
+  FixedMount arm;
+  CanopenMotorPort port(cfg.canopen, bus, arm, cfg.retract_position, [&clock] { return clock.t; });
+  MotorDrive drive(cfg, port);
+  const MagnetSetpoint sp = setpointAt(0);
+  int k = 0;
+  auto tick = [&] {
+    if (++k % 10 == 0) drive.applySetpoint(sp, clock.t);
+    clock.t += 1e-3;
+    drive.tick(clock.t);
+    if (k % 4096 == 0) bus.clearLogs();  // the fake records every frame
+  };
+  for (int i = 0; i < 5000; ++i) tick();  // enabled and spun up
+  for (auto _ : state) tick();
+  if (drive.mode() != DriveMode::kRunning || port.axis().state() != Cia402Axis::AxisState::kEnabled)
+    state.SkipWithError("the canopen axis is not running");
+}
+BENCHMARK(BM_MotorTickCanopenPort);
 
 void BM_MotorApplySetpoint(benchmark::State& state) {
   Rig rig;
