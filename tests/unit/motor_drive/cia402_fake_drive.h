@@ -78,6 +78,16 @@ class FakeCia402Drive : public CanTransport {
     state_ = Cia402State::kFault;
     velocity_ = 0;
   }
+  void reboot() {  // a node reset: boot-up message, pre-operational, power stage off
+    nmt_ = 0x7F;
+    state_ = Cia402State::kSwitchOnDisabled;
+    velocity_ = 0;
+    CanFrame b;
+    b.id = cob::kHeartbeat + node_;
+    b.len = 1;
+    b.data[0] = 0x00;
+    rx_.push_back(b);
+  }
   void dropPowerStage() {  // e.g. safe torque off: Switch on disabled without a fault
     state_ = Cia402State::kSwitchOnDisabled;
     velocity_ = 0;

@@ -344,6 +344,21 @@ TEST(Cia402, HeartbeatTimeoutAndNodeResetFault) {
     EXPECT_LE(rig.clock.t - t0, rig.cfg.heartbeat_timeout + 2 * kDt);
     EXPECT_NE(rig.axis.faultReason().find("heartbeat"), std::string::npos) << rig.axis.faultReason();
   }
+  {
+    AxisRig rig;
+    ASSERT_GT(rig.runUntilEnabled(200), 0);
+    rig.run(100, true, 1.0);
+    rig.drive.reboot();
+    rig.run(1, true, 1.0);
+    ASSERT_TRUE(rig.axis.faulted());
+    EXPECT_NE(rig.axis.faultReason().find("rebooted"), std::string::npos) << rig.axis.faultReason();
+    // The reset starts over from NMT: the node is configured and started again.
+    rig.drive.clearLogs();
+    rig.axis.requestFaultReset();
+    ASSERT_GT(rig.runUntilEnabled(200, 1.0), 0) << rig.axis.faultReason();
+    EXPECT_EQ(rig.drive.nmtLog().front(), 0x80);
+    EXPECT_EQ(rig.drive.nmtLog().back(), 0x01);
+  }
 }
 
 TEST(Cia402, SdoAbortAndSilenceFaultNamingTheObject) {
