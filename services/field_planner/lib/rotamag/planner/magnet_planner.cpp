@@ -188,7 +188,9 @@ Vec3 MagnetPlanner::pathDirection(const Vec3& device, bool& at_end) const {
 
 void MagnetPlanner::step(int64_t now_ns, MagnetPlannerSink& sink) {
   if (now_ns < next_tick_ns_) return;
-  while (next_tick_ns_ <= now_ns) next_tick_ns_ += period_ns_;
+  // The next tick one period on; after a gap (or a clock that jumped, e.g. from the wall to model time at a
+  // lock-step join) from now, not by counting periods.
+  next_tick_ns_ = now_ns - next_tick_ns_ >= period_ns_ ? now_ns + period_ns_ : next_tick_ns_ + period_ns_;
   const double dt = std::max(0.0, (now_ns - last_step_ns_) * kNs);
   last_step_ns_ = now_ns;
   const std::string& id = config_.active_device;
