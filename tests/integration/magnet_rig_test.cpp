@@ -10,6 +10,10 @@
 #include <gtest/gtest.h>
 
 #include "rotamag/dds/msg_convert.h"
+#include "rotamag/magnet/dipole_field.h"
+#include "rotamag/magnet/rk4.h"
+#include "rotamag/magnet/spin_law.h"
+#include "rotamag/magnet/spin_law_force.h"
 #include "support/magnet_stack.h"
 
 using namespace rotamag;
@@ -152,4 +156,109 @@ TEST(MagnetRig, PlannerKilledDriveRetracts) {
   ASSERT_TRUE(last);
   EXPECT_EQ(last->spin_rate, 0.0);
   EXPECT_GT(last->magnet.z() - last->device.z(), 0.25);
+}
+
+namespace {
+
+// The sphere's ch.5 coefficient K = mu0 |m| |M| / (8 pi d^3 c) (eq 3), c its rolling drag c_roll = 14 pi eta r^3
+// (devices/rolling_sphere.yaml, plant_magnet.yaml: eta 2.5 Pa s, unit wall factors).
+constexpr double kMd = 0.296, kMa = 12.6, kEta = 2.5;
+double sphereK(double d) {
+  const double c = 14 * kPi * kEta * kRadius * kRadius * kRadius;
+  return kMu0 * kMd * kMa / (8 * kPi * d * d * d * c);
+}
+
+struct ForceAverages {
+  double lateral = 0, attraction = 0, speed = 0;
+};
+
+// Time averages over the record: F along Omega x p^ and toward the magnet (ch.5 fig.2), and the rolling speed.
+ForceAverages forceAverages(const std::vector<MagnetRigSample>& r, const Vec3& along) {
+  ForceAverages a;
+  for (const auto& x : r) {
+    const Vec3 p = (x.device - x.magnet).normalized();
+    const Vec3 omega = x.spin_rate >= 0 ? x.spin_axis : Vec3(-x.spin_axis);
+    a.lateral += x.force.dot(omega.cross(p)) / r.size();
+    a.attraction += -x.force.dot(p) / r.size();
+  }
+  a.speed = (r.back().device - r.front().device).dot(along) / (r.back().t - r.front().t);
+  return a;
+}
+
+}  // namespace
+
+// Independent integration of ch.5 eqs 1-3 for this device: the law drives theta, the sphere's angle phi about the
+// rolling axis follows c_roll dphi/dt = ((m x B) + (r n) x F) . a (RK4). The second term is the rolling contact's:
+// a rolling sphere turns under the force as well as the couple (docs/physics.md "Rolling sphere"), which the
+// 1-DOF law of ch.5 leaves out (about -9 % of the lateral force at K_hat/K = 0.5 for this sphere at 150 mm).
+// Frame of ch.5 fig.2: device at p = d z, actuator spinning about +x, M(theta) = |M| [0, -sin, cos]; the floor is
+// on the device's far side (free-space normal n = -z), the device turns about a = -x. Averages over the last
+// `average` law periods: lateral = -F_y (along Omega x p^), attraction = -F_z.
+magnet::SpinLawMeanForce coupledLawAverages(double d, double ratio, bool with_contact, int periods = 12,
+                                            int average = 2) {
+  const double c = 14 * kPi * kEta * kRadius * kRadius * kRadius;
+  const double k_hat = ratio * sphereK(d);
+  const double period = magnet::spinLawPeriod(k_hat);
+  const int steps = 4000;
+  const double dt = period / steps;
+  const Vec3 p(0, 0, d), n(0, 0, -1), a(-1, 0, 0);
+  auto force = [&](double theta, double phi, Vec3* torque) {
+    const Vec3 m_a = kMa * Vec3(0, -std::sin(theta), std::cos(theta));
+    const Vec3 m_d = kMd * Vec3(0, std::sin(phi), std::cos(phi));
+    if (torque) *torque = m_d.cross(magnet::dipoleFieldB(m_a, p));
+    return magnet::dipoleForce(m_a, m_d, p);
+  };
+  using State = Eigen::Vector2d;  // theta, phi
+  auto f = [&](double, const State& x) {
+    Vec3 tau;
+    const Vec3 F = force(x[0], x[1], &tau);
+    const double drive = (tau + (with_contact ? Vec3(kRadius * n.cross(F)) : Vec3::Zero())).dot(a);
+    return State(magnet::spinLawRate(k_hat, x[0]), drive / c);
+  };
+  State x(0.0, 0.0);
+  Vec3 sum = Vec3::Zero();
+  int count = 0;
+  for (int k = 0; k < periods * steps; ++k) {
+    if (k >= (periods - average) * steps) {
+      sum += force(x[0], x[1], nullptr);
+      ++count;
+    }
+    x = magnet::rk4Step(f, k * dt, x, dt);
+  }
+  const Vec3 mean = sum / count;
+  return {-mean.y(), -mean.z()};
+}
+
+// Seed ch.5: the law theta' = K_hat (1 + 3 cos^2 theta)^(3/2) keeps the device's lag at asin(K_hat / K), which turns
+// the attraction into a lateral push. The plant integrates the sphere's own rolling dynamics (6-DOF with the
+// contact, CVODE) under the motor drive's law; its cycle-averaged force must match the integration above within
+// 5 % (the ideal 1-DOF quadrature of magnet::spinLawCycleAveragedForce is printed beside it). One stack, the sphere
+// rolled back and forth (-x, +x, -x) so that it stays under the magnet's reach.
+TEST(MagnetRig, LateralLawForceMatchesTheSpinLaw) {
+  const double d = 0.15;
+  const double k = sphereK(d);
+  for (double ratio : {0.5, 0.9, 1.0}) {
+    MagnetStack stack({"magnet_rig_lateral_" + std::to_string(static_cast<int>(ratio * 100))});
+    stack.waitReady();
+    // The magnet comes down over the sphere at a slow constant spin (1.9 mm/s of rolling), then the law takes over.
+    stack.sendTask(rollTask(Vec3::UnitX(), 0.3));
+    stack.advance(4.0);
+    const double k_hat = ratio * k;
+    const double period = magnet::spinLawPeriod(k_hat);
+    msg::MagnetTask t = rollTask(Vec3::UnitX(), magnet::spinLawMeanFrequency(k_hat) * 2 * kPi);
+    t.profile(msg::SPIN_PROFILE_LATERAL_LAW);
+    stack.sendTask(t);
+    stack.advance(period);
+    const auto law = forceAverages(stack.record(period), Vec3::UnitX());
+    const auto coupled = coupledLawAverages(d, ratio, true);
+    const auto ideal = magnet::spinLawCycleAveragedForce(kMd, kMa, d, std::min(ratio, 1.0));
+    std::printf("K_hat/K %.2f (K %.3f rad/s): plant lateral %.4g N, attraction %.4g N, speed %.2f mm/s (synchronous "
+                "%.2f); integration %.4g / %.4g N; ideal 1-DOF %.4g / %.4g N\n",
+                ratio, k, law.lateral, law.attraction, law.speed * 1e3,
+                kRadius * magnet::spinLawMeanFrequency(k_hat) * 2 * kPi * 1e3, coupled.lateral, coupled.attractive,
+                ideal.lateral, ideal.attractive);
+    const double scale = std::hypot(coupled.lateral, coupled.attractive);
+    EXPECT_NEAR(law.lateral, coupled.lateral, 0.05 * scale) << ratio;
+    EXPECT_NEAR(law.attraction, coupled.attractive, 0.05 * scale) << ratio;
+  }
 }
