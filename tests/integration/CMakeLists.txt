@@ -102,7 +102,8 @@ if(TARGET rotamag-motor-drive)
   target_link_libraries(integration_magnet_rig PRIVATE rotamag_test_support GTest::gtest_main)
   add_dependencies(integration_magnet_rig rotamag-plant-sim rotamag-motor-drive rotamag-field-planner)
   foreach(t MagnetRig.RelativePlacementRollsTheSphereWithTheFieldAxisHeld MagnetRig.TrajectoryDetourKeepsTheFieldAxisAndTheSpeed
-            MagnetRig.PlannerKilledDriveRetracts MagnetRig.LateralLawForceMatchesTheSpinLaw)
+            MagnetRig.PlannerKilledDriveRetracts MagnetRig.LateralLawForceMatchesTheSpinLaw
+            MagnetRig.LateralSearchStaysSynchronousAndPullsLess)
     rotamag_integration_test(integration_magnet_rig ${t})
     set_tests_properties(integration_magnet_rig.${t} PROPERTIES RESOURCE_LOCK stack)
   endforeach()

@@ -5,9 +5,11 @@
 // spin axis, from rotamag/magnet/state) and how the sphere rolls.
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include "rotamag/dds/msg_convert.h"
 #include "rotamag/magnet/dipole_field.h"
@@ -261,4 +263,99 @@ TEST(MagnetRig, LateralLawForceMatchesTheSpinLaw) {
     EXPECT_NEAR(law.lateral, coupled.lateral, 0.05 * scale) << ratio;
     EXPECT_NEAR(law.attraction, coupled.attractive, 0.05 * scale) << ratio;
   }
+}
+
+// Ch.5 with the gain searched online (planner lateral_search): the law's mean rate rises while the sphere keeps up
+// and backs off when its rolling speed shows a step-out. The sphere goes round a circle (radius 60 mm) so that it
+// stays under the magnet's reach for the whole search. Afterwards: mostly synchronous well above eq 20's constant
+// spin limit, as fast as a constant spin of the same mean rate, and pulled less than by it and at most half as hard
+// as by a slow synchronous constant spin.
+TEST(MagnetRig, LateralSearchStaysSynchronousAndPullsLess) {
+  const double k = sphereK(0.15);
+  // A search that starts near K and moves on quickly (the shipped one starts at 0.5 rad/s, 3 %/s).
+  const std::string scratch = scratchDir("magnet_rig_search_config");
+  const std::string config_dir = sourceDir() + "/deploy/config/";
+  YAML::Node cfg = YAML::LoadFile(config_dir + "planner_magnet.yaml");
+  cfg["plant"] = config_dir + "plant_magnet.yaml";
+  cfg["device"] = config_dir + "devices/rolling_sphere.yaml";
+  cfg["lateral_search"]["initial_rate"] = 0.8 * 2.59 * k;  // the law's mean rate at K_hat = 0.8 K (2 pi / I = 2.59)
+  cfg["lateral_search"]["raise_rate"] = 0.05;
+  cfg["lateral_search"]["window"] = 1.0;
+  cfg["lateral_search"]["settle"] = 2.0;
+  const std::string planner_yaml = scratch + "/planner_magnet.yaml";
+  {
+    std::ofstream out(planner_yaml);
+    out << cfg;
+  }
+  MagnetStack stack({"magnet_rig_search", "plant_magnet.yaml", planner_yaml});
+  stack.waitReady();
+  std::vector<Vec3> circle;
+  const double radius = 0.06;
+  for (int lap = 0; lap < 12; ++lap)
+    for (int i = 0; i < 72; ++i) {
+      const double a = 2 * kPi * i / 72 - kPi / 2;
+      circle.push_back(Vec3(radius * std::cos(a), radius + radius * std::sin(a), kRadius));
+    }
+  auto task = [&](msg::SpinProfile profile, double rate, bool step_out) {
+    msg::MagnetTask t;
+    t.placement(msg::PLACEMENT_RELATIVE);
+    t.offset(rotamag::dds::toMsg(Vec3(0, 0, -0.15)));
+    for (const Vec3& p : circle) t.path().push_back(rotamag::dds::toMsg(p));
+    t.spin_rate(rate);
+    t.profile(profile);
+    t.allow_step_out(step_out);
+    t.enable(true);
+    return t;
+  };
+  stack.sendTask(task(msg::SPIN_PROFILE_CONSTANT, 0.3, false));  // the magnet comes down over the sphere
+  stack.advance(4.0);
+  stack.sendTask(task(msg::SPIN_PROFILE_LATERAL_SEARCH, 3.0 * k, false));
+  stack.advance(20.0);
+  // Judge the search over 10 s: the device's speed over 1 s windows against a synchronous roll at the mean rate.
+  double rate_sum = 0;
+  int synchronous = 0, windows = 0;
+  double attraction = 0, samples = 0, speed = 0;
+  for (int w = 0; w < 10; ++w) {
+    const auto st = stack.latestPlanner();
+    ASSERT_TRUE(st && st->active()) << stack.logs();
+    const double rate = st->spin_rate();
+    const auto r = stack.record(1.0);
+    double path = 0;
+    for (std::size_t i = 1; i < r.size(); ++i) path += (r[i].device - r[i - 1].device).norm();
+    const double v = path / (r.back().t - r.front().t);
+    speed += v / 10;
+    rate_sum += rate / 10;
+    ++windows;
+    if (v > 0.8 * kRadius * rate) ++synchronous;
+    for (const auto& x : r) attraction += -x.force.dot((x.device - x.magnet).normalized()), ++samples;
+  }
+  attraction /= samples;
+  const int step_outs = stack.latestPlanner()->step_outs();
+  // A constant spin at the same mean rate (allowed to step out), then a synchronous one at 0.6 K.
+  auto constantRun = [&](double rate) {
+    stack.sendTask(task(msg::SPIN_PROFILE_CONSTANT, rate, true));
+    stack.advance(3.0);
+    const auto r = stack.record(5.0);
+    double path = 0, att = 0;
+    for (std::size_t i = 1; i < r.size(); ++i) path += (r[i].device - r[i - 1].device).norm();
+    for (const auto& x : r) att += -x.force.dot((x.device - x.magnet).normalized()) / r.size();
+    return std::make_pair(path / (r.back().t - r.front().t), att);
+  };
+  const auto same_rate = constantRun(rate_sum);
+  const auto slow = constantRun(0.6 * k);
+  std::printf("search: mean rate %.3f rad/s (K %.3f, K_hat/K %.2f), %d of %d windows synchronous, %d step-outs, "
+              "speed %.2f mm/s, attraction %.4g N; constant at the same rate: %.2f mm/s, %.4g N; constant at 0.6 K: "
+              "%.2f mm/s, %.4g N\n",
+              rate_sum, k, rate_sum / (2.59 * k), synchronous, windows, step_outs, speed * 1e3, attraction,
+              same_rate.first * 1e3, same_rate.second, slow.first * 1e3, slow.second);
+  EXPECT_GE(synchronous, 7);
+  EXPECT_GT(rate_sum, 1.2 * k);  // the search went well above eq 20's constant-spin limit
+  // A sphere rolling without slip moves at r times its rotation rate, so the law's push cannot make it faster than
+  // a constant spin that stays synchronous; here the constant spin at the same mean rate (2.5 K) does stay
+  // synchronous (eq 20 is only sufficient: the lag catches up where the field turns slowly, and the contact couple
+  // helps), so the law rolls as fast, not faster (docs/physics.md "The ch.5 law on a rolling sphere"). What the
+  // law buys is the force: less attraction than either constant spin.
+  EXPECT_GT(speed, 0.85 * same_rate.first);
+  EXPECT_LT(attraction, 0.75 * same_rate.second);
+  EXPECT_LT(attraction, 0.5 * slow.second);
 }

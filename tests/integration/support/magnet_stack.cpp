@@ -22,7 +22,9 @@ Vec3 v3(const msg::Vector3& m) { return Vec3(m.x(), m.y(), m.z()); }
 MagnetStack::MagnetStack(MagnetStackOptions options) : opt_(std::move(options)) {
   scratch_ = scratchDir(opt_.name);
   const std::filesystem::path config_dir = std::filesystem::path(sourceDir()) / "deploy" / "config";
-  const std::string plant_yaml = (config_dir / opt_.plant_file).string();
+  const std::string plant_yaml = std::filesystem::path(opt_.plant_file).is_absolute()
+                                     ? opt_.plant_file
+                                     : (config_dir / opt_.plant_file).string();
   // The holder's spin axis (the plant's rotating_dipole) turns the magnet state's orientation into a world axis.
   const YAML::Node plant = YAML::LoadFile(plant_yaml);
   for (const auto& s : plant["field_sources"])
@@ -51,7 +53,10 @@ MagnetStack::MagnetStack(MagnetStackOptions options) : opt_(std::move(options)) 
   if (opt_.start_planner)
     planner_ = std::make_unique<ServiceProcess>(
         "planner",
-        std::vector<std::string>{bin + "/rotamag-field-planner", "--config", (config_dir / opt_.planner_file).string()},
+        std::vector<std::string>{bin + "/rotamag-field-planner", "--config",
+                                 std::filesystem::path(opt_.planner_file).is_absolute()
+                                     ? opt_.planner_file
+                                     : (config_dir / opt_.planner_file).string()},
         env, scratch_ + "/planner.log");
   if (opt_.start_localization)
     localization_ = std::make_unique<ServiceProcess>(

@@ -24,8 +24,8 @@ namespace rotamag::testing {
 
 struct MagnetStackOptions {
   std::string name;                             // scratch folder name
-  std::string plant_file = "plant_magnet.yaml"; // under deploy/config
-  std::string planner_file = "planner_magnet.yaml";
+  std::string plant_file = "plant_magnet.yaml"; // under deploy/config, or an absolute path
+  std::string planner_file = "planner_magnet.yaml";  // likewise
   std::string device_id = "sphere1";
   bool start_planner = true;
   bool start_localization = false;
@@ -66,6 +66,7 @@ class MagnetStack {
   std::optional<MagnetRigSample> latest() const;
   std::optional<msg::MagnetPlannerStatus> latestPlanner() const;
   std::optional<msg::MagnetDriveStatus> latestDrive() const;
+  const std::string& scratch() const { return scratch_; }
   std::string logs() const;
 
  private:
