@@ -19,11 +19,14 @@ std::string shipped(const std::string& name) { return configPath(name); }
 DeviceEnvironment seedEnvironment() { return DeviceEnvironment{}; }  // corn syrup, -z gravity
 
 TEST(DeviceTypes, RegistryNamesAndFactories) {
-  EXPECT_EQ(acceptedDeviceTypes(), (std::vector<std::string>{"helical_swimmer", "rolling_sphere"}));
-  EXPECT_EQ(acceptedDeviceTypeList(), "helical_swimmer, rolling_sphere");
+  EXPECT_EQ(acceptedDeviceTypes(),
+            (std::vector<std::string>{"helical_swimmer", "rolling_sphere", "threaded_capsule"}));
+  EXPECT_EQ(acceptedDeviceTypeList(), "helical_swimmer, rolling_sphere, threaded_capsule");
   ASSERT_NE(findDeviceType("helical_swimmer"), nullptr);
   EXPECT_EQ(findDeviceType("helical_swimmer")->type, DeviceType::kHelicalSwimmer);
-  EXPECT_EQ(findDeviceType("threaded_capsule"), nullptr);
+  ASSERT_NE(findDeviceType("threaded_capsule"), nullptr);
+  EXPECT_EQ(findDeviceType("threaded_capsule")->type, DeviceType::kThreadedCapsule);
+  EXPECT_EQ(findDeviceType("rolling_cylinder"), nullptr);
   EXPECT_STREQ(deviceTypeName(DeviceType::kHelicalSwimmer), "helical_swimmer");
 }
 
@@ -34,7 +37,7 @@ TEST(DeviceTypes, UnregisteredTypeIsAClearErrorListingTheKnownOnes) {
     makeDeviceModel(d, seedEnvironment());
     FAIL() << "no error";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("unsupported device type (accepted: helical_swimmer, rolling_sphere)"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("unsupported device type (accepted: helical_swimmer, rolling_sphere, threaded_capsule)"), std::string::npos)
         << e.what();
   }
 }

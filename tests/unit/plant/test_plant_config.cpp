@@ -190,10 +190,11 @@ TEST(PlantDeviceFile, MisspeltKeyIsTheSameErrorForThePlantAndTheLocalization) {
 }
 
 TEST(PlantDeviceFile, UnsupportedTypeIsAClearError) {
-  // threaded_capsule is not registered yet: a file naming it is refused up front, naming the accepted types.
-  const std::string p = writeTemp("dev_capsule.yaml", "device_id: capsule1\ntype: threaded_capsule\n");
+  // rolling_cylinder (seed ch.3) is not registered yet: a file naming it is refused up front, naming the accepted types.
+  const std::string p = writeTemp("dev_cylinder.yaml", "device_id: cylinder1\ntype: rolling_cylinder\n");
   const std::string e = errorOf([&] { loadDeviceSpec(p); });
-  EXPECT_EQ(e, p + ":2: type: unsupported device type 'threaded_capsule' (accepted: helical_swimmer, rolling_sphere)");
+  EXPECT_EQ(e, p + ":2: type: unsupported device type 'rolling_cylinder' (accepted: helical_swimmer, rolling_sphere, "
+               "threaded_capsule)");
   EXPECT_EQ(errorOf([&] { camera::loadDeviceGeometry(p); }), e);
   // rolling_sphere (issue 9) loads for the plant; the localization has no camera-side model of it yet.
   const std::string sphere = configPath("devices/rolling_sphere.yaml");

@@ -1,6 +1,9 @@
 // Device files -> DeviceDescription, validated on load (the one reader for the plant and the localization).
 #include "rotamag/config/device_file.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "rotamag/config/yaml_reader.h"
 
 namespace rotamag {
@@ -119,6 +122,52 @@ void readRollingSphere(const YamlReader& y, const YAML::Node& root, DeviceDescri
   s.head_offset = 0.0;
 }
 
+// type: threaded_capsule (seed ch.4 fig.4(d)): a threaded capsule with the magnet at its centre, in a lumen.
+void readThreadedCapsule(const YamlReader& y, const YAML::Node& root, DeviceDescription& s) {
+  y.onlyKeys(root, "", {"type", "device_id", "capsule", "thread", "magnet", "mass", "friction"});
+  s.device_id = y.requiredNonEmptyString(root, "", "device_id");
+  const YAML::Node capsule = y.require(root, "", "capsule");
+  y.requireMap(capsule, "capsule");
+  y.onlyKeys(capsule, "capsule", {"length", "diameter"});
+  s.capsule_length = y.requiredPositive(capsule, "capsule", "length");
+  s.capsule_diameter = y.requiredPositive(capsule, "capsule", "diameter");
+  const YAML::Node thread = y.require(root, "", "thread");
+  y.requireMap(thread, "thread");
+  y.onlyKeys(thread, "thread", {"pitch", "depth", "handedness"});
+  s.thread_pitch = y.requiredPositive(thread, "thread", "pitch");
+  s.thread_depth = y.requiredPositive(thread, "thread", "depth");
+  const std::string hand = y.string(thread, "thread", "handedness", "right");
+  if (hand == "right") {
+    s.thread_handedness = 1;
+  } else if (hand == "left") {
+    s.thread_handedness = -1;
+  } else {
+    y.fail(thread["handedness"], "thread.handedness", "must be 'right' or 'left' (got '" + hand + "')");
+  }
+  if (!(s.thread_depth < 0.5 * s.capsule_diameter))
+    y.fail(thread["depth"], "thread.depth", "must be smaller than the capsule radius");
+  readMagnet(y, y.require(root, "", "magnet"), s);
+  if (std::abs(s.dipole_direction.x()) > 1e-9)
+    y.fail(root["magnet"]["direction"], "magnet.direction",
+           "must be perpendicular to the capsule axis x_b (seed ch.4 sec.III), e.g. [0, 0, 1]");
+  s.mass = y.requiredPositive(root, "", "mass");
+  // Displaced volume of the root cylinder with hemispherical ends (unused by the dry lumen's physics; reported).
+  const double r = 0.5 * s.capsule_diameter - s.thread_depth;
+  s.volume = kPi * r * r * std::max(0.0, s.capsule_length - 2.0 * r) + 4.0 / 3.0 * kPi * r * r * r;
+  const YAML::Node friction = y.require(root, "", "friction");
+  y.requireMap(friction, "friction");
+  y.onlyKeys(friction, "friction", {"rotational_drag", "thread_anisotropy", "axial_drag", "load_fraction"});
+  s.rotational_drag = y.requiredPositive(friction, "friction", "rotational_drag");
+  s.thread_anisotropy = y.requiredPositive(friction, "friction", "thread_anisotropy");
+  if (!(s.thread_anisotropy < 1.0))
+    y.fail(friction["thread_anisotropy"], "friction.thread_anisotropy", "must be < 1 (friction along / across the thread)");
+  s.axial_drag = y.number(friction, "friction", "axial_drag", 0.0, 0.0);
+  s.friction_load_fraction = y.number(friction, "friction", "load_fraction", 0.0, 0.0, 0.999999);
+  s.turns = 0.0;  // the helix/head entries are the swimmer's
+  s.head_radius = 0.0;
+  s.head_offset = 0.0;
+}
+
 }  // namespace
 
 DeviceDescription loadDeviceFile(const std::string& path) {
@@ -136,6 +185,9 @@ DeviceDescription loadDeviceFile(const std::string& path) {
       break;
     case DeviceType::kRollingSphere:
       readRollingSphere(y, root, s);
+      break;
+    case DeviceType::kThreadedCapsule:
+      readThreadedCapsule(y, root, s);
       break;
   }
   validate(s);

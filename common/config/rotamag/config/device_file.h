@@ -23,6 +23,15 @@
 //   sphere: {radius}                       volume = 4/3 pi r^3
 //   mass [kg] or density [kg/m^3]          exactly one (the whole body)
 //   drag: {translation_factor, rotation_factor}   optional, 1 = Stokes in an unbounded fluid
+//
+// type threaded_capsule (seed ch.4 fig.4(d)), in a lumen (plant.yaml `lumen:`):
+//   device_id, magnet (as above, at the centre; direction perpendicular to the capsule axis x_b)
+//   capsule: {length, diameter}            end to end; over the thread crests
+//   thread: {pitch, depth, handedness}     handedness right (default) | left
+//   mass [kg]                              the whole capsule (the lumen is dry: no buoyancy)
+//   friction: {rotational_drag, thread_anisotropy, axial_drag (optional, 0), load_fraction (optional, 0)}
+//                                          c [N m s] of ch.4 eq 18; along/across-thread ratio in (0,1); [N s/m];
+//                                          part of the friction proportional to the normal force, in [0,1)
 #include <string>
 #include <vector>
 

@@ -24,7 +24,28 @@ void validate(const DeviceDescription& s) {
   if (!device::findDeviceType(s.type))
     bad("type: unsupported device type (accepted: " + device::acceptedDeviceTypeList() + ")");
   if (s.device_id.empty() || s.device_id.size() > 31) bad("device_id: must be 1..31 characters (IDL string<32>)");
-  if (s.type == DeviceType::kRollingSphere) {
+  if (s.type == DeviceType::kThreadedCapsule) {
+    auto positive = [&](double v, const char* key) {
+      if (!(v > 0) || !std::isfinite(v)) bad(std::string(key) + ": must be > 0");
+    };
+    positive(s.capsule_length, "capsule.length");
+    positive(s.capsule_diameter, "capsule.diameter");
+    positive(s.thread_pitch, "thread.pitch");
+    positive(s.thread_depth, "thread.depth");
+    if (!(s.thread_depth < 0.5 * s.capsule_diameter))
+      bad("thread.depth: must be smaller than the capsule radius (got " + num(s.thread_depth) + " m)");
+    if (!(s.capsule_length >= s.capsule_diameter - 2.0 * s.thread_depth))
+      bad("capsule.length: must be >= the root diameter (hemispherical ends of the root radius)");
+    if (s.thread_handedness != 1 && s.thread_handedness != -1) bad("thread.handedness: must be right or left");
+    positive(s.rotational_drag, "friction.rotational_drag");
+    if (!(s.thread_anisotropy > 0 && s.thread_anisotropy < 1))
+      bad("friction.thread_anisotropy: must be in (0, 1) (friction along the thread / across it)");
+    if (!(s.axial_drag >= 0) || !std::isfinite(s.axial_drag)) bad("friction.axial_drag: must be >= 0");
+    if (!(s.friction_load_fraction >= 0 && s.friction_load_fraction < 1))
+      bad("friction.load_fraction: must be in [0, 1)");
+    if (std::abs(s.dipole_direction.x()) > 1e-9)
+      bad("magnet.direction: must be perpendicular to the capsule axis x_b (seed ch.4 sec.III)");
+  } else if (s.type == DeviceType::kRollingSphere) {
     if (!(s.sphere_radius > 0) || !std::isfinite(s.sphere_radius)) bad("sphere.radius: must be > 0");
     if (!(s.translation_drag_factor > 0) || !std::isfinite(s.translation_drag_factor))
       bad("drag.translation_factor: must be > 0");

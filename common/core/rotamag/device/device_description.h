@@ -9,9 +9,9 @@
 namespace rotamag {
 
 // The `type:` of a device file; its file spelling and its model factory are in rotamag/device/device_types.h.
-// kRollingSphere: the spherical rolling device of seed ch.4 (fig.4(c)). Room for the rolling cylinder, threaded
-// capsule (ch.3, ch.4) and soft-magnetic body (ch.5).
-enum class DeviceType { kHelicalSwimmer, kRollingSphere };
+// kRollingSphere: the spherical rolling device of seed ch.4 (fig.4(c)); kThreadedCapsule: the threaded capsule of
+// ch.4 (fig.4(d)), driven through a lumen. Room for the rolling cylinder (ch.3) and soft-magnetic body (ch.5).
+enum class DeviceType { kHelicalSwimmer, kRollingSphere, kThreadedCapsule };
 
 enum class ResistanceModel { kRft, kMeasured };
 
@@ -51,6 +51,21 @@ struct DeviceDescription {
   double sphere_radius = 0.0;             // [m]
   double translation_drag_factor = 1.0;   // [-]
   double rotation_drag_factor = 1.0;      // [-]
+  // type threaded_capsule (seed ch.4 fig.4(d); the helix/head/sphere entries above are unused): a capsule (cylinder
+  // with hemispherical ends) of this outer (thread-crest) diameter and length along x_b, body origin = its centre =
+  // the magnet's centre; a screw thread of this pitch and depth on it; the wall friction of the lumen it moves in
+  // (docs/physics.md "Threaded capsule in a lumen"): the rotational drag c of ch.4 eq 18 and the thread's slip,
+  // both at the reference load (the capsule's own weight), with this fraction of the friction proportional to the
+  // contact normal force (the rest is the lubricant film's, load-independent).
+  double capsule_length = 0.0;            // end to end [m]
+  double capsule_diameter = 0.0;          // over the thread crests [m]
+  double thread_pitch = 0.0;              // axial advance per turn [m]
+  double thread_depth = 0.0;              // crest to root [m]
+  int thread_handedness = 1;              // +1 right-handed (spin about +x_b advances along +x_b), -1 left
+  double rotational_drag = 0.0;           // c [N m s]: axial torque / spin rate while advancing freely
+  double thread_anisotropy = 0.0;         // wall friction along the thread / across it, in (0, 1) (0 = no slip)
+  double axial_drag = 0.0;                // axial friction of the capsule body besides the thread [N s/m], >= 0
+  double friction_load_fraction = 0.0;    // part of the friction proportional to the normal force, in [0, 1)
 };
 
 // The checks a device file is held to, for descriptions from a file or built in code (tests, benches); throws

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "rotamag/device/device_description.h"
+#include "rotamag/device/lumen.h"
 #include "rotamag/util/types.h"
 
 namespace rotamag {
@@ -64,8 +65,9 @@ struct BodyLoads {
   Vec3 torque = Vec3::Zero();     // about the body origin [N m]
 };
 
-// How the cameras see the device: the silhouette of a helix (possibly of zero turns) with a spherical head, in the
-// body frame. Today's consumer (the localization's device geometry) reads the same numbers from the description.
+// How the cameras see the device: the silhouette of a helix (possibly of zero turns) with a spherical head, and
+// (threaded_capsule) a capsule body around x_b, in the body frame. Today's consumer (the localization's device
+// geometry) reads the same numbers from the description.
 struct CameraAppearance {
   double turns = 0.0;
   double helix_radius = 0.0;     // [m]
@@ -73,6 +75,10 @@ struct CameraAppearance {
   double filament_radius = 0.0;  // [m]
   double head_radius = 0.0;      // [m]
   double head_offset = 0.0;      // along x_b [m]
+  // A capsule body (cylinder with hemispherical ends) centred on the origin along x_b; 0 = none. The capsule's
+  // screw thread is the helix above (turns, pitch, helix_radius at mid-depth, filament_radius = half the depth).
+  double body_radius = 0.0;      // [m]
+  double body_length = 0.0;      // overall, end to end [m]
 };
 
 class DeviceModel {
@@ -106,6 +112,19 @@ class DeviceModel {
   virtual bool onSupport(const BodyLoads& loads, const SupportPlane& support) const {
     (void)loads;
     (void)support;
+    return false;
+  }
+  // The same inside the plant's lumen (seed ch.4 sec.III), whose wall is the support. Default: the free motion
+  // (bodyTwist without a support), as the floor is ignored by types without contact; rolling_sphere rolls on the
+  // wall, threaded_capsule screws along it. No allocation.
+  virtual Vec6 bodyTwistInLumen(const BodyLoads& loads, const Lumen& lumen) const {
+    (void)lumen;
+    return bodyTwist(loads, SupportPlane{});
+  }
+  // True when the lumen's wall holds the device (the contact branch of bodyTwistInLumen).
+  virtual bool onLumenWall(const BodyLoads& loads, const Lumen& lumen) const {
+    (void)loads;
+    (void)lumen;
     return false;
   }
 };

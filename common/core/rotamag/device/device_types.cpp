@@ -3,6 +3,7 @@
 
 #include "rotamag/device/helical_swimmer.h"
 #include "rotamag/device/rolling_sphere.h"
+#include "rotamag/device/threaded_capsule.h"
 #include "rotamag/util/config_error.h"
 
 namespace rotamag::device {
@@ -16,10 +17,15 @@ std::unique_ptr<DeviceModel> makeRollingSphere(const DeviceDescription& d, const
   return std::make_unique<RollingSphereModel>(RollingSphereModel::make(d, env.fluid, env.gravity));
 }
 
+std::unique_ptr<DeviceModel> makeThreadedCapsule(const DeviceDescription& d, const DeviceEnvironment& env) {
+  return std::make_unique<ThreadedCapsuleModel>(ThreadedCapsuleModel::make(d, env.gravity));
+}
+
 // Every device type a file may name.
 const DeviceTypeEntry kRegistry[] = {
     {"helical_swimmer", DeviceType::kHelicalSwimmer, &makeHelicalSwimmer},
     {"rolling_sphere", DeviceType::kRollingSphere, &makeRollingSphere},
+    {"threaded_capsule", DeviceType::kThreadedCapsule, &makeThreadedCapsule},
 };
 
 }  // namespace

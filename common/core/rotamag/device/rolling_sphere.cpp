@@ -88,4 +88,28 @@ Vec6 RollingSphereModel::bodyTwist(const BodyLoads& l, const SupportPlane& s) co
   return t;
 }
 
+SupportPlane RollingSphereModel::lumenWallPlane(const BodyLoads& l, const Lumen& lumen) const {
+  const LumenPoint lp = lumen.closest(l.position);
+  Vec3 e = Vec3::Zero();
+  if (lp.distance > 1e-12) {
+    e = lp.offset / lp.distance;
+  } else {
+    const Vec3 f_perp = l.force - l.force.dot(lp.tangent) * lp.tangent;
+    e = f_perp.norm() > 0.0 ? Vec3(f_perp.normalized()) : Vec3(lp.tangent.unitOrthogonal());
+  }
+  SupportPlane s;
+  s.present = true;
+  s.point = lp.centre + lumen.boreRadius() * e;
+  s.normal = -e;
+  return s;
+}
+
+Vec6 RollingSphereModel::bodyTwistInLumen(const BodyLoads& l, const Lumen& lumen) const {
+  return bodyTwist(l, lumenWallPlane(l, lumen));
+}
+
+bool RollingSphereModel::onLumenWall(const BodyLoads& l, const Lumen& lumen) const {
+  return onSupport(l, lumenWallPlane(l, lumen));
+}
+
 }  // namespace rotamag::device

@@ -40,6 +40,14 @@ class RollingSphereModel final : public DeviceModel, public BodyDynamics {
   CameraAppearance appearance() const override;
   Vec6 bodyTwist(const BodyLoads& loads, const SupportPlane& support) const override;
   bool onSupport(const BodyLoads& loads, const SupportPlane& support) const override;
+  // In a lumen (seed ch.4 fig.7, 8): the same rolling without slip on the wall's tangent plane at the contact (the
+  // no-slip condition v = r omega x n holds at the contact point whatever the wall's curvature; the penetration
+  // correction keeps the centre on the tube of radius R_bore - r).
+  Vec6 bodyTwistInLumen(const BodyLoads& loads, const Lumen& lumen) const override;
+  bool onLumenWall(const BodyLoads& loads, const Lumen& lumen) const override;
+  // The wall's tangent plane the sphere rests on in the lumen: at the bore's wall point nearest to the centre (where
+  // the load pushes, at the centreline), normal pointing inward.
+  SupportPlane lumenWallPlane(const BodyLoads& loads, const Lumen& lumen) const;
 
   // World twist (v of the centre, omega) under the loads; what bodyTwist returns in the body frame.
   void worldTwist(const BodyLoads& loads, const SupportPlane& support, Vec3& v, Vec3& omega) const;

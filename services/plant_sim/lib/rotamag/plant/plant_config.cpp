@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <fstream>
+#include <memory>
+#include <stdexcept>
 #include <set>
 #include <sstream>
 
@@ -61,7 +63,49 @@ std::vector<FieldSourceConfig> readFieldSources(const YamlReader& y, const YAML:
   return out;
 }
 
+// lumen: {bore_diameter, polyline: [[x, y, z], ...]} or {bore_diameter, arc: {centre, radius, normal,
+//        start_direction, sweep}}
+LumenConfig readLumen(const YamlReader& y, const YAML::Node& n) {
+  y.requireMap(n, "lumen");
+  y.onlyKeys(n, "lumen", {"bore_diameter", "polyline", "arc"});
+  LumenConfig l;
+  l.present = true;
+  l.bore_diameter = y.positive(n, "lumen", "bore_diameter", l.bore_diameter);
+  if (y.has(n, "polyline") == y.has(n, "arc"))
+    y.fail(n, "lumen", "give its centreline as either 'polyline' (a list of points) or 'arc', not both");
+  if (y.has(n, "polyline")) {
+    const YAML::Node pl = n["polyline"];
+    if (!pl.IsSequence() || pl.size() < 2) y.fail(pl, "lumen.polyline", "must be a list of at least 2 points [x, y, z]");
+    l.kind = LumenConfig::Kind::kPolyline;
+    for (std::size_t i = 0; i < pl.size(); ++i) l.points.push_back(y.vec3(pl[i], "lumen.polyline[" + std::to_string(i) + "]"));
+  } else {
+    const YAML::Node a = n["arc"];
+    y.requireMap(a, "lumen.arc");
+    y.onlyKeys(a, "lumen.arc", {"centre", "radius", "normal", "start_direction", "sweep"});
+    l.kind = LumenConfig::Kind::kArc;
+    l.arc_centre = y.vec3(y.require(a, "lumen.arc", "centre"), "lumen.arc.centre");
+    l.arc_radius = y.requiredPositive(a, "lumen.arc", "radius");
+    l.arc_normal = y.vec3(y.require(a, "lumen.arc", "normal"), "lumen.arc.normal");
+    l.arc_start_direction = y.vec3(y.require(a, "lumen.arc", "start_direction"), "lumen.arc.start_direction");
+    l.arc_sweep = y.requiredPositive(a, "lumen.arc", "sweep");
+  }
+  try {
+    (void)makeLumen(l);
+  } catch (const std::invalid_argument& e) {
+    y.fail(n, "lumen", e.what());
+  }
+  return l;
+}
+
 }  // namespace
+
+device::Lumen makeLumen(const LumenConfig& l) {
+  const double bore_radius = 0.5 * l.bore_diameter;
+  if (l.kind == LumenConfig::Kind::kArc)
+    return device::Lumen::arc(l.arc_centre, l.arc_radius, l.arc_normal, l.arc_start_direction, l.arc_sweep,
+                              bore_radius);
+  return device::Lumen::polyline(l.points, bore_radius);
+}
 
 DeviceSpec loadDeviceSpec(const std::string& path) { return loadDeviceFile(path); }
 
@@ -97,6 +141,15 @@ void validate(const PlantConfig& c) {
   if (commanded > 1)
     bad("field_sources: at most one rotating_dipole may be commanded (rotamag/magnet/command names no magnet)");
   if (!std::isfinite(c.floor.height)) bad("floor.height: must be finite");
+  if (c.lumen.present && c.floor.present) bad("lumen: a plant has either a floor or a lumen, not both");
+  std::unique_ptr<device::Lumen> lumen;
+  if (c.lumen.present) {
+    try {
+      lumen = std::make_unique<device::Lumen>(makeLumen(c.lumen));
+    } catch (const std::invalid_argument& e) {
+      bad(std::string("lumen: ") + e.what());
+    }
+  }
   for (int ch = 0; ch < CoilSystem::kChannels; ++ch) {
     const HelmholtzPair& p = c.coils.system.pair(ch);
     const double min_bw = p.resistance / (2.0 * kPi * p.inductance);
@@ -119,6 +172,24 @@ void validate(const PlantConfig& c) {
         d.initial_position.z() - d.spec.sphere_radius < c.floor.height - 1e-9)
       bad("devices: " + d.spec.device_id + " starts inside the floor (centre z - radius = " +
           num(d.initial_position.z() - d.spec.sphere_radius) + " m < floor.height " + num(c.floor.height) + " m)");
+    if (d.spec.type == DeviceType::kThreadedCapsule && !lumen)
+      bad("devices: " + d.spec.device_id + " is a threaded_capsule, which moves only in a lumen (add `lumen:`)");
+    if (lumen && (d.spec.type == DeviceType::kThreadedCapsule || d.spec.type == DeviceType::kRollingSphere)) {
+      const double radius =
+          d.spec.type == DeviceType::kRollingSphere ? d.spec.sphere_radius : 0.5 * d.spec.capsule_diameter;
+      const double allowed = lumen->boreRadius() - radius;
+      if (!(allowed > 0))
+        bad("devices: " + d.spec.device_id + " (radius " + num(radius) + " m) does not fit the lumen's bore (radius " +
+            num(lumen->boreRadius()) + " m)");
+      const device::LumenPoint lp = lumen->closest(d.initial_position);
+      if (lp.distance > allowed + 1e-9)
+        bad("devices: " + d.spec.device_id + " starts outside the lumen (centre " + num(lp.distance) +
+            " m from the centreline, at most " + num(allowed) + " m)");
+      if (d.spec.type == DeviceType::kThreadedCapsule &&
+          std::abs(d.initial_axis.normalized().dot(lp.tangent)) < std::cos(kPi / 180.0))
+        bad("devices: initial_axis of " + d.spec.device_id +
+            " must lie along the lumen's tangent at its position (within 1 degree)");
+    }
   }
   const IntegrationConfig& i = c.integration;
   if (!(i.step > 0 && i.step <= 0.01)) bad("integration.step: must be in (0, 0.01] s");
@@ -137,8 +208,8 @@ PlantConfig loadPlantConfig(const std::string& path) {
   const YAML::Node root = loadYamlFile(path);
   y.requireMap(root, "");
   y.onlyKeys(root, "",
-             {"fluid", "gravity", "coils", "amplifier", "field_sources", "floor", "devices", "integration", "publish",
-              "cameras"});
+             {"fluid", "gravity", "coils", "amplifier", "field_sources", "floor", "lumen", "devices", "integration",
+              "publish", "cameras"});
   PlantConfig c;
   c.source_file = path;
 
@@ -172,6 +243,8 @@ PlantConfig loadPlantConfig(const std::string& path) {
     c.floor.present = true;
     c.floor.height = y.number(n, "floor", "height", 0.0);
   }
+
+  if (y.has(root, "lumen")) c.lumen = readLumen(y, root["lumen"]);
 
   const YAML::Node devices = y.require(root, "", "devices");
   if (!devices.IsSequence() || devices.size() == 0) y.fail(devices, "devices", "must be a non-empty list");

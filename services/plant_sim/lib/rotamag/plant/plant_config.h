@@ -8,6 +8,7 @@
 
 #include "rotamag/config/coil_config.h"
 #include "rotamag/config/device_file.h"
+#include "rotamag/device/lumen.h"
 #include "rotamag/field/field_source.h"
 #include "rotamag/util/types.h"
 
@@ -58,6 +59,24 @@ struct FloorConfig {
   double height = 0.0;  // [m]
 };
 
+// Optional lumen (seed ch.4 sec.III: a PVC tube of 22.2 mm bore, straight for fig.6-7, curved for fig.8) the devices
+// move in: its wall is their support (threaded_capsule: required; rolling_sphere: rolls on the wall; the helical
+// swimmer ignores it). A centreline polyline or circular arc (world [m]); exclusive with `floor:`.
+struct LumenConfig {
+  enum class Kind { kPolyline, kArc };
+  bool present = false;
+  Kind kind = Kind::kPolyline;
+  double bore_diameter = 22.2e-3;       // [m]
+  std::vector<Vec3> points;             // kPolyline: >= 2 centreline points
+  Vec3 arc_centre = Vec3::Zero();       // kArc: x(phi) = centre + radius (cos phi u + sin phi (n x u)),
+  double arc_radius = 0.0;              //       phi in [0, sweep], n = normal, u = start_direction
+  Vec3 arc_normal = Vec3::UnitZ();
+  Vec3 arc_start_direction = Vec3::UnitX();
+  double arc_sweep = 0.0;               // [rad]
+};
+// The geometry of a present lumen; throws std::invalid_argument for a bad one.
+device::Lumen makeLumen(const LumenConfig& lumen);
+
 struct IntegrationConfig {
   double step = 1e-3;         // [s] input sampling / output interval; CVODE steps adaptively inside it
   double rtol = 1e-6;         // CVODE relative tolerance
@@ -80,6 +99,7 @@ struct PlantConfig {
   AmplifierDynamics amplifier;
   std::vector<FieldSourceConfig> field_sources{FieldSourceConfig{}};  // default: the coils
   FloorConfig floor;
+  LumenConfig lumen;
   std::vector<DevicePlacement> devices;
   IntegrationConfig integration;
   PublishConfig publish;

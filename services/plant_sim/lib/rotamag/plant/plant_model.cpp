@@ -44,6 +44,7 @@ PlantModel::PlantModel(PlantConfig config) : config_(std::move(config)) {
   floor_.present = config_.floor.present;
   floor_.point = Vec3(0.0, 0.0, config_.floor.height);
   floor_.normal = Vec3::UnitZ();
+  if (config_.lumen.present) lumen_ = std::make_shared<const device::Lumen>(makeLumen(config_.lumen));
 }
 
 const field::RotatingDipoleSource* PlantModel::commandedMagnet() const {
@@ -156,7 +157,8 @@ void PlantModel::derivative(double t, const double* y, const PlantInputs& in, Pl
     loads.position = p;
     loads.force = f_w;
     loads.torque = tau_w;
-    const Vec6 twist_h = devices_[k]->bodyTwist(loads, floor_);
+    // In a lumen its wall is the support (seed ch.4 sec.III).
+    const Vec6 twist_h = lumen_ ? devices_[k]->bodyTwistInLumen(loads, *lumen_) : devices_[k]->bodyTwist(loads, floor_);
     const Vec3 v_w = R * twist_h.head<3>();
     const double wx = twist_h[3], wy = twist_h[4], wz = twist_h[5];
 
@@ -177,7 +179,8 @@ void PlantModel::derivative(double t, const double* y, const PlantInputs& in, Pl
     o.magnetic_force = f_mag;
     o.field = fs.b;
     o.magnet_position = pm;
-    o.on_floor = floor_.present && devices_[k]->onSupport(loads, floor_);
+    o.on_floor = lumen_ ? devices_[k]->onLumenWall(loads, *lumen_)
+                        : floor_.present && devices_[k]->onSupport(loads, floor_);
   }
 }
 

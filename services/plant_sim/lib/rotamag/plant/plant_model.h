@@ -71,7 +71,8 @@ struct DeviceOutputs {
   Vec3 magnetic_force = Vec3::Zero();    // grad(m . B) at the magnet centre [N]
   Vec3 field = Vec3::Zero();             // B at the magnet centre [T]
   Vec3 magnet_position = Vec3::Zero();   // [m]
-  bool on_floor = false;                 // resting on the floor (types with a contact model)
+  bool on_floor = false;                 // resting on its support: the floor, or the lumen's wall (types with a
+                                         // contact model)
 };
 
 // Mutable scratch of one evaluation; sized once by PlantModel::makeWorkspace().
@@ -110,6 +111,8 @@ class PlantModel {
   // Its configured pose, zero spin: the magnet input before any command.
   MagnetInput initialMagnetInput() const;
   const device::SupportPlane& floor() const { return floor_; }
+  // The lumen the devices move in (plant.yaml `lumen:`), or nullptr.
+  const device::Lumen* lumen() const { return lumen_.get(); }
 
   PlantWorkspace makeWorkspace() const;
   void initialState(double* y) const;                     // zero currents, configured poses
@@ -127,6 +130,7 @@ class PlantModel {
   int coil_source_ = -1;
   int magnet_source_ = -1;
   device::SupportPlane floor_;
+  std::shared_ptr<const device::Lumen> lumen_;
 };
 
 }  // namespace rotamag::plant
