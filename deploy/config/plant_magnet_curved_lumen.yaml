@@ -37,6 +37,8 @@ devices:
   - file: devices/rolling_sphere.yaml
     initial_position: [0, 0, -4.75e-3]   # centre [m]: on the bottom of the bore (11.1 - 6.35 mm)
     initial_axis: [1, 0, 0]
+    initial_roll: 1.5707963              # body z (the dipole) to -y: along the field of the magnet at spin angle 0
+                                         # (m_a = +y), so the sphere does not first roll a quarter turn backwards
 
 integration:
   step: 1.0e-3
