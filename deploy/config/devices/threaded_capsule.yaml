@@ -9,7 +9,7 @@ device_id: capsule1
 
 capsule:
   diameter: 20.0e-3      # over the thread crests [m] (assumed: 1.1 mm radial clearance in the 22.2 mm bore)
-  length: 35.0e-3        # end to end [m] (assumed: a 2.1-turn thread between hemispherical ends of the 8.5 mm
+  length: 35.0e-3        # end to end [m] (assumed: a 2.6-turn thread between hemispherical ends of the 8.5 mm
                          # root radius)
 
 thread:
