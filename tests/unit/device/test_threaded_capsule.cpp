@@ -64,6 +64,18 @@ TEST(ThreadedCapsule, ShippedFileReadsTheSeedThreadAndMagnet) {
   EXPECT_EQ(makeDeviceModel(d, DeviceEnvironment{})->type(), DeviceType::kThreadedCapsule);
 }
 
+TEST(ThreadedCapsule, CameraAppearanceIsTheCapsuleBodyWithItsThread) {
+  const ThreadedCapsuleModel m = ThreadedCapsuleModel::make(shippedCapsule(), kGravity);
+  const CameraAppearance a = m.appearance();
+  EXPECT_DOUBLE_EQ(a.body_radius, 10e-3 - 1.5e-3);  // the root
+  EXPECT_DOUBLE_EQ(a.body_length, 35e-3);
+  EXPECT_DOUBLE_EQ(a.pitch, 7e-3);
+  EXPECT_NEAR(a.turns, (35e-3 - 2 * 8.5e-3) / 7e-3, 1e-12);  // over the cylindrical part
+  EXPECT_NEAR(a.helix_radius + a.filament_radius, 10e-3, 1e-15);  // the crest
+  EXPECT_NEAR(a.helix_radius - a.filament_radius, 8.5e-3, 1e-15);  // the root
+  EXPECT_EQ(a.head_radius, 0.0);
+}
+
 TEST(ThreadedCapsule, FileErrorsNameTheKey) {
   const std::string base =
       "type: threaded_capsule\ndevice_id: c1\ncapsule: {length: 0.035, diameter: 0.02}\n"

@@ -128,7 +128,8 @@ TEST(PlantDeviceFile, EveryShippedFileLoadsForThePlantAndTheLocalizationWithTheS
     SCOPED_TRACE(f);
     const DeviceSpec s = loadDeviceSpec(f);
     const DeviceDescription d = loadDeviceFile(f);
-    if (s.type == DeviceType::kRollingSphere) {  // rolling_sphere.yaml: the plant's only (no camera-side model yet)
+    if (s.type == DeviceType::kRollingSphere || s.type == DeviceType::kThreadedCapsule) {
+      // rolling_sphere.yaml, threaded_capsule.yaml: the plant's only (no camera-side model yet)
       EXPECT_NO_THROW(device::makeDeviceModel(s, DeviceEnvironment{}));
       EXPECT_THROW(camera::loadDeviceGeometry(f), ConfigError);
       continue;
@@ -160,7 +161,8 @@ TEST(PlantDeviceFile, ExplicitHelicalSwimmerTypeIsTheDefault) {
   EXPECT_EQ(typed.device_id, plain.device_id);
   EXPECT_EQ(typed.moment, plain.moment);
   EXPECT_EQ(std::string(deviceTypeName(typed.type)), "helical_swimmer");
-  EXPECT_EQ(acceptedDeviceTypes(), (std::vector<std::string>{"helical_swimmer", "rolling_sphere"}));
+  EXPECT_EQ(acceptedDeviceTypes(),
+            (std::vector<std::string>{"helical_swimmer", "rolling_sphere", "threaded_capsule"}));
 }
 
 TEST(PlantDeviceFile, MisspeltKeyIsTheSameErrorForThePlantAndTheLocalization) {

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "rotamag/device/rolling_sphere.h"
+#include "rotamag/device/threaded_capsule.h"
 
 namespace rotamag::plant {
 
@@ -36,6 +37,16 @@ void logPlantSummary(const PlantModel& model) {
                    "m|B|/c_roll = {:.4g} rad/s per mT{}", s->spec.device_id, s->radius, s->dipole.norm(),
                    s->net_weight.norm(), s->c_translation, s->c_rotation, s->c_rolling, s->stepOutRate(1e-3),
                    model.floor().present ? "" : " (no floor configured: it sinks)");
+      continue;
+    }
+    if (const auto* c = dynamic_cast<const device::ThreadedCapsuleModel*>(&model.device(k))) {
+      spdlog::info("plant: device {}: threaded_capsule R = {} m, pitch {} m, |m| = {:.4g} A m^2, weight {:.4g} N; "
+                   "thread A = {:.4g} N s/m, B = {:.4g} N s, C = {:.4g} N m s, c = C - B^2/A = {:.4g} N m s; "
+                   "advance {:.4g} mm/rad (no slip {:.4g}); step-out m|B|/c = {:.4g} rad/s per mT{}",
+                   c->spec.device_id, c->crest_radius, c->spec.thread_pitch, c->dipole.norm(), c->net_weight.norm(),
+                   c->a_axial, c->b_coupling, c->c_spin, c->c_drag, c->advancePerRadian() * 1e3,
+                   c->spec.thread_pitch / (2.0 * kPi) * 1e3, c->stepOutRate(1e-3),
+                   model.lumen() ? "" : " (no lumen configured)");
       continue;
     }
     if (model.device(k).type() != DeviceType::kHelicalSwimmer) {
