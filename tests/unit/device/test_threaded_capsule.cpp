@@ -279,5 +279,62 @@ TEST(ThreadedCapsule, StepOutEmergesAtTheTorqueDragBalanceOfEq18) {
   }
 }
 
+
+TEST(ThreadedCapsule, FollowsACurvedLumenOnTheWallWithItsAxisOnTheTangent) {
+  // A horizontal quarter circle of 200 mm (the fig.8 config's arc); the capsule on its bottom, spun by an axial couple
+  // c omega0 (a synchronous drive's mean torque) under its weight; RK4 of the model's world twist for position and
+  // orientation. It must stay on the bottom of the bore, keep its axis on the tangent (the relaxation lags by
+  // (v/rho)/100 s^-1), and advance the thread's advance per radian times its spin.
+  const ThreadedCapsuleModel m = ThreadedCapsuleModel::make(shippedCapsule(), kGravity);
+  const Lumen lumen = Lumen::arc(Vec3(-0.2, 0, 0), 0.2, Vec3::UnitZ(), Vec3::UnitX(), kPi / 2, kBore);
+  const double omega0 = 50.0, tau0 = m.c_drag * omega0, h = 1e-3;
+  Vec3 p(0, 0, -m.allowedOffset(kBore));
+  Quat q = Quat::FromTwoVectors(Vec3::UnitX(), Vec3::UnitY());
+  auto rates = [&](const Vec3& pos, const Quat& qq, Vec3& v, Vec3& w) {
+    BodyLoads l;
+    l.R = qq.normalized().toRotationMatrix();
+    l.position = pos;
+    l.force = m.net_weight;
+    l.torque = tau0 * l.R.col(0);
+    m.worldTwist(l, lumen, v, w);
+  };
+  auto qdot = [](const Quat& qq, const Vec3& w) {
+    const Quat d = Quat(0, w.x(), w.y(), w.z()) * qq;
+    return Eigen::Vector4d(0.5 * d.w(), 0.5 * d.x(), 0.5 * d.y(), 0.5 * d.z());
+  };
+  auto plus = [](const Quat& qq, const Eigen::Vector4d& d, double k) {
+    return Quat(qq.w() + k * d[0], qq.x() + k * d[1], qq.y() + k * d[2], qq.z() + k * d[3]);
+  };
+  double spin = 0, worst_gap = 0, worst_dot = 1, worst_z = 0;
+  for (int k = 0; k < 8000; ++k) {  // 8 s: ~270 mm of the 314 mm arc
+    Vec3 v1, w1, v2, w2, v3, w3, v4, w4;
+    rates(p, q, v1, w1);
+    rates(p + h / 2 * v1, plus(q, qdot(q, w1), h / 2), v2, w2);
+    rates(p + h / 2 * v2, plus(q, qdot(q, w2), h / 2), v3, w3);
+    rates(p + h * v3, plus(q, qdot(q, w3), h), v4, w4);
+    const Vec3 axis = q.toRotationMatrix().col(0);
+    spin += h / 6 * (w1 + 2 * w2 + 2 * w3 + w4).dot(axis);
+    const Eigen::Vector4d dq = (qdot(q, w1) + 2 * qdot(plus(q, qdot(q, w1), h / 2), w2) +
+                                2 * qdot(plus(q, qdot(q, w2), h / 2), w3) + qdot(plus(q, qdot(q, w3), h), w4)) / 6;
+    p += h / 6 * (v1 + 2 * v2 + 2 * v3 + v4);
+    q = plus(q, dq, h).normalized();
+    const LumenPoint lp = lumen.closest(p);
+    worst_gap = std::max(worst_gap, lp.distance - m.allowedOffset(kBore));
+    worst_dot = std::min(worst_dot, std::abs(q.toRotationMatrix().col(0).dot(lp.tangent)));
+    worst_z = std::max(worst_z, std::abs(p.z() + m.allowedOffset(kBore)));
+  }
+  const LumenPoint end = lumen.closest(p);
+  std::printf("[capsule arc] s = %.2f mm after %.1f rad of spin (advance x spin = %.2f mm); worst gap %.2e m, axis "
+              "misalignment %.2e rad\n",
+              end.s * 1e3, spin, m.advancePerRadian() * spin * 1e3, worst_gap, std::acos(std::min(1.0, worst_dot)));
+  EXPECT_GT(end.s, 0.2);                  // well along the arc
+  EXPECT_LT(end.s, lumen.length());
+  EXPECT_NEAR(end.s, m.advancePerRadian() * spin, 0.01 * end.s);
+  EXPECT_NEAR(spin / 8.0, omega0, 0.01 * omega0);
+  EXPECT_LT(worst_gap, 1e-7);             // never outside the allowed tube (the relaxation holds it to ~1 nm)
+  EXPECT_LT(worst_z, 1e-7);               // on the bottom of the bore
+  EXPECT_GT(worst_dot, std::cos(3e-3));   // (v / rho) / 100 s^-1 = 1.7 mrad
+}
+
 }  // namespace
 }  // namespace rotamag::device
