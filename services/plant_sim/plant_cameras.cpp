@@ -19,6 +19,20 @@ camera::DeviceGeometry renderGeometry(const DeviceSpec& spec) {
     g.head_offset = 0.0;
     return g;
   }
+  if (spec.type == DeviceType::kThreadedCapsule) {
+    // Until the renderer draws a capsule body (CameraAppearance::body_radius/body_length of ThreadedCapsuleModel), a
+    // threaded capsule is drawn as its thread alone: the helix at mid-depth over the cylindrical part, filament = half
+    // the depth (the same numbers as ThreadedCapsuleModel::appearance()); no head.
+    const double root = 0.5 * spec.capsule_diameter - spec.thread_depth;
+    camera::DeviceGeometry g;
+    g.turns = (spec.capsule_length - 2.0 * root) / spec.thread_pitch;
+    g.helix_radius = root + 0.5 * spec.thread_depth;
+    g.pitch = spec.thread_pitch;
+    g.filament_radius = 0.5 * spec.thread_depth;
+    g.head_radius = 0.0;
+    g.head_offset = 0.0;
+    return g;
+  }
   return camera::deviceGeometry(spec);
 }
 

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "plant_cameras.h"
 #include "rotamag/device/rolling_sphere.h"
 #include "rotamag/device/threaded_capsule.h"
 #include "rotamag/magnet/device_phase.h"
@@ -226,6 +227,21 @@ TEST(CurvedLumen, Fig8ConfigStartsWithTheFieldAxisPerpendicularToTheLumenAndTheS
   EXPECT_GT(moved.y(), 0.8 * r * rate * 4.0);
   EXPECT_LT(moved.y(), 1.1 * r * rate * 4.0);
   EXPECT_LE(max_offset, 0.5 * cfg.lumen.bore_diameter - r + 1e-6);
+}
+
+TEST(CapsuleInLumen, TheRendererDrawsTheCapsulesThreadFromItsAppearance) {
+  // Until the renderer draws the capsule's body, the plant's cameras draw its thread: the helix of appearance().
+  const PlantConfig cfg = fig6a();
+  const PlantModel model(cfg);
+  const device::CameraAppearance a = model.device(0).appearance();
+  const camera::DeviceGeometry g = renderGeometry(cfg.devices[0].spec);
+  EXPECT_NO_THROW(g.validate());
+  EXPECT_DOUBLE_EQ(g.turns, a.turns);
+  EXPECT_DOUBLE_EQ(g.helix_radius, a.helix_radius);
+  EXPECT_DOUBLE_EQ(g.pitch, a.pitch);
+  EXPECT_DOUBLE_EQ(g.filament_radius, a.filament_radius);
+  EXPECT_EQ(g.head_radius, 0.0);
+  EXPECT_NO_THROW(loadPlantCameras(cfg));  // the plant starts with a capsule (no rig configured)
 }
 
 std::string writeTemp(const std::string& name, const std::string& text) {

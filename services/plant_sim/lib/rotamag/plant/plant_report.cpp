@@ -36,7 +36,7 @@ void logPlantSummary(const PlantModel& model) {
                    "c_t = {:.4g} N s/m, c_r = {:.4g} N m s, c_roll = c_r + c_t r^2 = {:.4g} N m s; step-out "
                    "m|B|/c_roll = {:.4g} rad/s per mT{}", s->spec.device_id, s->radius, s->dipole.norm(),
                    s->net_weight.norm(), s->c_translation, s->c_rotation, s->c_rolling, s->stepOutRate(1e-3),
-                   model.floor().present ? "" : " (no floor configured: it sinks)");
+                   model.floor().present || model.lumen() ? "" : " (no floor or lumen configured: it sinks)");
       continue;
     }
     if (const auto* c = dynamic_cast<const device::ThreadedCapsuleModel*>(&model.device(k))) {
