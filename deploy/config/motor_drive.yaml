@@ -5,7 +5,7 @@ port: sim                  # sim: rotamag/magnet/command to the plant simulator 
 rate_hz: 1000              # loop rate = rotamag/magnet/command rate
 status_rate_hz: 50         # rotamag/magnet/drive_status
 watchdog_timeout: 0.5      # [s] no valid setpoint for this long while running -> spin to zero and retract
-shutdown_ramp_time: 8.0    # [s] SIGINT/SIGTERM: retracted within this; must cover the worst case under the limits
+shutdown_ramp_time: 15.0   # [s] SIGINT/SIGTERM: retracted within this; must cover the worst case under the limits
 start_enabled: true
 
 magnet:                    # the magnet in its holder (holder frame); must match the plant's rotating_dipole
@@ -20,18 +20,18 @@ limits:
   max_axis_rate: 1.0       # [rad/s] turn of the rotation axis
 
 workspace:                 # the magnet centre stays inside min..max and min_clearance away from the device box
-  min: [-0.15, -0.15, 0.05]
-  max: [0.15, 0.15, 0.30]
-  device_min: [-0.10, -0.10, -0.05]   # where the device moves (the tank)
-  device_max: [0.10, 0.10, 0.0]
+  min: [-0.40, -0.40, 0.05]           # the arm's reach over the rigs of deploy/config (the seed's MH5 reaches 0.7 m)
+  max: [0.40, 0.40, 0.40]
+  device_min: [-0.30, -0.30, -0.05]   # where the devices move (tank floor, the lumens of plant_magnet_*lumen.yaml)
+  device_max: [0.30, 0.30, 0.0]
   min_clearance: 0.04
 
 retract:                   # the safe state: no spin, here (a stopped magnet pulls hardest)
   position: [0.0, 0.0, 0.28]
   rotation_axis: [1, 0, 0] # world spin axis at start
 
-speed_law:                 # speed_law 1 (ch.5 eq 3): direction from the magnet to the device, projected onto the
-  device_direction: [0, 0, -1]        # spin plane (MagnetSetpoint carries no device position)
+speed_law:                 # speed_law 1 (ch.5 eq 3) without a device position in the setpoint: the direction from
+  device_direction: [0, 0, -1]        # the magnet to the device, projected onto the spin plane
 
 canopen:                   # port: canopen only (read and validated always). Fixed PDO mapping: docs/drive.md
   interface: can0          # SocketCAN interface (ip link set can0 up type can bitrate 1000000)

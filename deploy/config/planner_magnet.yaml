@@ -11,14 +11,15 @@ localization_timeout: 0.5             # [s] no pose for this long -> the task st
 
 magnet:
   moment: 12.6                        # |m_a| [A m^2] (ch.5; ch.4's fit: 12.7)
-  box_min: [-0.15, -0.15, 0.05]       # where the magnet centre may go (the motor drive's workspace; the floor)
-  box_max: [0.15, 0.15, 0.30]
+  box_min: [-0.40, -0.40, 0.05]       # where the magnet centre may go (motor_drive.yaml's workspace; the floor)
+  box_max: [0.40, 0.40, 0.40]
   cameras: []                         # camera centres [m]: fixed-axis placement keeps off their lines of sight
   sightline_clearance: 0.025          # [m] magnet radius 12.7 mm + margin
   sync_margin: 0.9                    # constant spin <= 0.9 x ch.4 eq 20 for the device's drag
   state_timeout: 0.2                  # [s] eq 5 uses the measured magnet position when this fresh
   path_end_tolerance: 2.0e-3          # [m]
-  path_lookahead: 0.01                # [m] off a path, aim this far ahead on it (steers back onto it)
+  path_lookahead: 0.05                # [m] off a path, aim this far ahead on it (steers back onto it; in a lumen
+                                      # the wall keeps the device on, and a short lookahead would only tilt w_h)
 
 lateral_search:                       # ch.5 law with its gain searched online (spin profile lateral_search)
   initial_rate: 0.5                   # [rad/s] mean actuator rate to start from

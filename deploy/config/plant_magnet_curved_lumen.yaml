@@ -15,13 +15,13 @@ coils: coils.yaml         # integrated (the coil drive still sees its coils) but
 field_sources:
   - type: rotating_dipole
     moment: 12.7                  # |m_a| [A m^2] (ch.4 fit)
-    moment_direction: [0, 1, 0]   # normal to the spin axis (ch.4 m_a^T w_a = 0)
-    spin_axis: [-0.70710678, 0, 0.70710678]   # magnet frame = world here: w_a of fig.8(a)
+    moment_direction: [0, 0, 1]   # holder frame, as motor_drive.yaml's magnet: (the drive commands this holder)
+    spin_axis: [1, 0, 0]          # holder frame; the orientation below turns it to w_a of fig.8(a)
     # Start pose from ch.4 eqs 7-13: rolling along +y on the bottom of the bore needs w_h = z x y = [-1, 0, 0];
     # rho = w_h . w_a = 0.707, gamma = 0.872, +p^ = [-0.872, 0, 0.490] (magnet below the floor), so p = -150 mm +p^
     # and the magnet sits at the sphere's centre - p (above it, towards -x).
     position: [-0.1307892, 0, 0.0686951]
-    orientation: [1, 0, 0, 0]
+    orientation: [0.38268343, 0, -0.92387953, 0]   # world_R_holder: x -> [-0.71, 0, 0.71] (-135 deg about y)
     commanded: true
 
 lumen:
@@ -37,8 +37,8 @@ devices:
   - file: devices/rolling_sphere.yaml
     initial_position: [0, 0, -4.75e-3]   # centre [m]: on the bottom of the bore (11.1 - 6.35 mm)
     initial_axis: [1, 0, 0]
-    initial_roll: 1.5707963              # body z (the dipole) to -y: along the field of the magnet at spin angle 0
-                                         # (m_a = +y), so the sphere does not first roll a quarter turn backwards
+    initial_roll: 1.5707963              # body z (the dipole) to -y (a start pose: the motor drive's commands set
+                                         # the magnet's phase from the retract point on)
 
 integration:
   step: 1.0e-3

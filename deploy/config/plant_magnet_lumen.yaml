@@ -16,10 +16,11 @@ coils: coils.yaml         # integrated (the coil drive still sees its coils) but
 field_sources:
   - type: rotating_dipole
     moment: 12.7                  # |m_a| [A m^2]: the seed's ch.4 fit (25.4 mm N42 cylinder)
-    moment_direction: [0, 0, 1]   # diametrically magnetised: normal to the spin axis (ch.4 m_a^T w_a = 0)
-    spin_axis: [0, 1, 0]          # magnet frame = world here: w_a || y (fig.6(a))
+    moment_direction: [0, 0, 1]   # holder frame, as motor_drive.yaml's magnet: (the drive commands this holder)
+    spin_axis: [1, 0, 0]          # holder frame; normal to the moment (ch.4 m_a^T w_a = 0)
     position: [0, 0, 0.1239]      # 125 mm above the capsule's centre (which rests 1.1 mm below the centreline)
-    orientation: [1, 0, 0, 0]     # world_R_magnet (w, x, y, z)
+    orientation: [0.70710678, 0, 0, 0.70710678]   # world_R_holder (w, x, y, z): the spin axis along world y
+                                                   # (fig.6(a)) until the first command
     commanded: true               # follow rotamag/magnet/command (fig.6: 5 rad/s)
 
 lumen:

@@ -103,7 +103,8 @@ if(TARGET rotamag-motor-drive)
   add_dependencies(integration_magnet_rig rotamag-plant-sim rotamag-motor-drive rotamag-field-planner)
   foreach(t MagnetRig.RelativePlacementRollsTheSphereWithTheFieldAxisHeld MagnetRig.TrajectoryDetourKeepsTheFieldAxisAndTheSpeed
             MagnetRig.PlannerKilledDriveRetracts MagnetRig.LateralLawForceMatchesTheSpinLaw
-            MagnetRig.LateralSearchStaysSynchronousAndPullsLess)
+            MagnetRig.LateralSearchStaysSynchronousAndPullsLess MagnetRig.CapsuleInTheLumenAtTheSeedPositions
+            MagnetRig.CurvedLumenWithAFixedActuatorAxis)
     rotamag_integration_test(integration_magnet_rig ${t})
     set_tests_properties(integration_magnet_rig.${t} PROPERTIES RESOURCE_LOCK stack)
   endforeach()

@@ -12,6 +12,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "rotamag/dds/msg_convert.h"
+#include "rotamag/magnet/axis_map.h"
 #include "rotamag/magnet/dipole_field.h"
 #include "rotamag/magnet/rk4.h"
 #include "rotamag/magnet/spin_law.h"
@@ -358,4 +359,109 @@ TEST(MagnetRig, LateralSearchStaysSynchronousAndPullsLess) {
   EXPECT_GT(speed, 0.85 * same_rate.first);
   EXPECT_LT(attraction, 0.75 * same_rate.second);
   EXPECT_LT(attraction, 0.5 * slow.second);
+}
+
+// Seed ch.4 fig.6: the threaded capsule in the 22.2 mm lumen along y (plant_magnet_lumen.yaml), the magnet held at
+// |p| = 125 mm and spun at 5 rad/s. (a) radial, p = [0, 0, -125] mm: the seed measured 3.4 mm/s; (b), (c)
+// p = [0, -+72.2, -102] mm with the spin axis from eq 5 (non-intuitive: perpendicular to w_h): the force hinders
+// in (b) (seed 1.5 mm/s) and helps in (c) (seed 4.3 mm/s). The field axis at the capsule within 0.5 deg throughout.
+TEST(MagnetRig, CapsuleInTheLumenAtTheSeedPositions) {
+  struct Row {
+    const char* name;
+    Vec3 p;
+    double speed = 0, max_axis_error = 0;
+  };
+  std::vector<Row> rows{{"fig6a", Vec3(0, 0, -0.125)}, {"fig6b", Vec3(0, -0.0722, -0.102)},
+                        {"fig6c", Vec3(0, 0.0722, -0.102)}};
+  for (Row& row : rows) {
+    MagnetStack stack({std::string("magnet_rig_capsule_") + row.name, "plant_magnet_lumen.yaml",
+                       "planner_magnet_capsule.yaml", "capsule1"});
+    stack.waitReady();
+    msg::MagnetTask t;
+    t.placement(msg::PLACEMENT_RELATIVE);
+    t.offset(rotamag::dds::toMsg(row.p));
+    t.direction(rotamag::dds::toMsg(Vec3(0, -1, 0)));
+    t.spin_rate(5.0);
+    t.profile(msg::SPIN_PROFILE_CONSTANT);
+    t.enable(true);
+    stack.sendTask(t);
+    stack.advance(6.0);  // down from the retract point, axis turned
+    const auto st = stack.latestPlanner();
+    ASSERT_TRUE(st && st->active()) << stack.logs();
+    const Vec3 w_h(st->field_axis().x(), st->field_axis().y(), st->field_axis().z());
+    const auto rec = stack.record(6.0);
+    ASSERT_GT(rec.size(), 500u);
+    const Stats s = stats(rec, w_h);
+    row.speed = -s.mean_velocity.y();
+    row.max_axis_error = s.max_axis_error_deg;
+    std::printf("%s: p = [%.1f %.1f %.1f] mm, capsule %.2f mm/s along -y, spin %.2f rad/s (limited %d), field axis "
+                "error max %.3f deg\n",
+                row.name, row.p.x() * 1e3, row.p.y() * 1e3, row.p.z() * 1e3, row.speed * 1e3, st->spin_rate(),
+                st->spin_limited(), row.max_axis_error);
+    EXPECT_LT(row.max_axis_error, 0.5) << row.name;
+    EXPECT_NEAR(st->spin_rate(), 5.0, 1e-9) << row.name << ": within ch.4 eq 20 at 125 mm";
+  }
+  EXPECT_GE(rows[0].speed, 2e-3);               // the bound (seed 3.4 mm/s; no slip 5.6)
+  EXPECT_LT(rows[0].speed, 5.6e-3);
+  EXPECT_LT(rows[1].speed, rows[0].speed);      // fig.6(b): the force hinders
+  EXPECT_GT(rows[2].speed, rows[0].speed);      // fig.6(c): it helps
+}
+
+// Seed ch.4 fig.8: the sphere through a curved lumen (plant_magnet_curved_lumen.yaml: a quarter circle of 200 mm
+// radius) with the actuator's spin axis fixed at [-0.71, 0, 0.71] and |p| = 150 mm; the planner moves the magnet
+// among the eq 13 solutions so that the field axis stays perpendicular to the lumen. End to end, within 2 deg.
+TEST(MagnetRig, CurvedLumenWithAFixedActuatorAxis) {
+  MagnetStack stack({"magnet_rig_curved", "plant_magnet_curved_lumen.yaml", "planner_magnet.yaml", "sphere1"});
+  stack.waitReady();
+  const Vec3 centre(-0.2, 0, 0);
+  const double radius = 0.2, z = -4.75e-3;  // the sphere's centre on the bottom of the bore
+  msg::MagnetTask t;
+  t.placement(msg::PLACEMENT_FIXED_AXIS);
+  t.actuator_axis(rotamag::dds::toMsg(Vec3(-0.70710678, 0, 0.70710678)));
+  t.distance(0.15);
+  for (int i = 0; i <= 90; ++i) {
+    const double a = kPi / 2 * i / 90;
+    t.path().push_back(rotamag::dds::toMsg(Vec3(centre.x() + radius * std::cos(a), radius * std::sin(a), z)));
+  }
+  t.spin_rate(1.0);
+  t.profile(msg::SPIN_PROFILE_CONSTANT);
+  t.enable(true);
+  stack.sendTask(t);
+  stack.advance(5.0);
+  double worst = 0, sum = 0;
+  int n = 0;
+  bool done = false;
+  const Vec3 end(centre.x(), radius, z);
+  for (int s = 0; s < 200 && !done; ++s) {
+    const auto r = stack.record(1.0);
+    for (const auto& x : r) {
+      // While the planner drives it: the last 5 mm end the task (path_end_tolerance) and the magnet retracts.
+      if ((x.device - end).norm() < 0.005) continue;
+      Vec3 radial = x.device - centre;
+      radial.z() = 0;
+      const Vec3 tangent = Vec3::UnitZ().cross(radial.normalized());
+      const Vec3 w = magnet::fieldAxisFromActuatorAxis(x.spin_axis, x.device - x.magnet);  // ch.4 eq 6
+      const double off = std::abs(90.0 - std::acos(std::clamp(w.dot(tangent), -1.0, 1.0)) * 180.0 / kPi);
+      worst = std::max(worst, off);
+      sum += off;
+      ++n;
+    }
+    const auto st = stack.latestPlanner();
+    done = !st || !st->active();
+    if (getenv("DIAG_CURVED") && !r.empty())
+      std::printf("  t %.1f dev [%.1f %.1f] magnet [%.1f %.1f %.1f] axis [%.2f %.2f %.2f] worst so far %.2f cand %d/%d\n",
+                  r.back().t, r.back().device.x() * 1e3, r.back().device.y() * 1e3, r.back().magnet.x() * 1e3,
+                  r.back().magnet.y() * 1e3, r.back().magnet.z() * 1e3, r.back().spin_axis.x(), r.back().spin_axis.y(),
+                  r.back().spin_axis.z(), worst, st ? static_cast<int>(st->feasible()) : -1,
+                  st ? static_cast<int>(st->candidates()) : -1);
+  }
+  const auto last = stack.latest();
+  ASSERT_TRUE(last);
+  std::printf("curved lumen: ended at [%.1f %.1f %.1f] mm (%.1f mm from the end) after %.1f s, field axis off "
+              "perpendicular: mean %.3f max %.3f deg\n",
+              last->device.x() * 1e3, last->device.y() * 1e3, last->device.z() * 1e3,
+              (last->device - end).norm() * 1e3, last->t, sum / std::max(n, 1), worst);
+  EXPECT_TRUE(done) << "the planner did not report the path's end\n" << stack.logs();
+  EXPECT_LT((last->device - end).norm(), 0.01);
+  EXPECT_LT(worst, 2.0);
 }

@@ -147,10 +147,10 @@ TEST(MagnetPlanner, PathGivesTheFieldAxisAndItsEndEndsTheTask) {
   p.pose("sphere1", Vec3(0.02, 0.0, h), 1, 0);
   p.step(0, s);
   EXPECT_LT((s.statuses.back().field_axis - Vec3::UnitY()).norm(), 1e-12);  // z x (+x)
-  // 1 mm off the path: aim 10 mm (path_lookahead) ahead on it, so the rolling axis turns by atan(0.1).
+  // 1 mm off the path: aim 50 mm (path_lookahead) ahead on it, so the rolling axis turns by atan(0.02).
   p.pose("sphere1", Vec3(0.02, 0.001, h), 2, 10 * kMs);
   p.step(20 * kMs, s);
-  EXPECT_LT((s.statuses.back().field_axis - Vec3::UnitZ().cross(Vec3(0.01, -0.001, 0)).normalized()).norm(), 1e-12);
+  EXPECT_LT((s.statuses.back().field_axis - Vec3::UnitZ().cross(Vec3(0.05, -0.001, 0)).normalized()).norm(), 1e-12);
   p.pose("sphere1", Vec3(0.05, 0.03, h), 3, 30 * kMs);
   p.step(40 * kMs, s);
   EXPECT_LT((s.statuses.back().field_axis + Vec3::UnitX()).norm(), 1e-12);  // z x (+y): perpendicular to the bend

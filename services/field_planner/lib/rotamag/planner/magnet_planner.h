@@ -60,7 +60,7 @@ struct MagnetPlannerConfig {
   double localization_timeout = 0.5;   // [s]
   double magnet_state_timeout = 0.2;   // [s] older magnet states are not used for eq 5 (the target is)
   double path_end_tolerance = 2e-3;    // [m] the path's end counts as reached within this
-  double path_lookahead = 0.01;        // [m] off the path, aim at the path this far ahead (steers back onto it)
+  double path_lookahead = 0.05;        // [m] off the path, aim at the path this far ahead (steers back onto it)
   LateralSearchConfig lateral_search;
 
   void validate() const;               // throws std::invalid_argument / ConfigError naming the key
