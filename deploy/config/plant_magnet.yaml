@@ -1,7 +1,7 @@
 # plant_magnet.yaml — the permanent-magnet bench of seed ch.4: an actuator magnet carried by a robot arm, spun by a
 # motor, rolling the spherical device of ch.4 fig.4(c) on a floor. The magnet follows rotamag/magnet/command (the
 # actuator-motor drive) and its state is published on rotamag/magnet/state. Same keys as plant.yaml
-# (docs/plant.md); no cameras (the localization does not track spheres yet).
+# (docs/plant.md); the stereo cameras of cameras_magnet.yaml (docs/vision.md "The magnet rig").
 
 fluid:
   viscosity: 2.5          # eta [Pa s] (the plant's corn syrup; seed ch.4 does not give its fluid)
@@ -28,6 +28,9 @@ devices:
   - file: devices/rolling_sphere.yaml
     initial_position: [0, 0, 6.35e-3]   # centre [m]: resting on the floor
     initial_axis: [1, 0, 0]             # body x in world (the dipole is body z: up, along the field below the magnet)
+
+# Simulated cameras: the magnet rig's stereo pair (seed ch.4 sec.III), relative to this file.
+cameras: cameras_magnet.yaml
 
 integration:
   step: 1.0e-3

@@ -4,23 +4,9 @@
 
 namespace rotamag::plant {
 
-// The camera-side model of the one device description (common/config device_file.h). A rolling sphere is drawn as
-// the renderer's "head" (radius r at O_h, its centre) around a tiny helix that lies wholly inside it: the silhouette
-// is the sphere's. (The localization does not track spheres yet: camera::deviceGeometry refuses the type.)
-camera::DeviceGeometry renderGeometry(const DeviceSpec& spec) {
-  if (spec.type == DeviceType::kRollingSphere) {
-    const double r = spec.sphere_radius;
-    camera::DeviceGeometry g;
-    g.turns = 0.1;
-    g.helix_radius = 0.1 * r;
-    g.pitch = 0.1 * r;
-    g.filament_radius = 0.05 * r;
-    g.head_radius = r;
-    g.head_offset = 0.0;
-    return g;
-  }
-  return camera::deviceGeometry(spec);
-}
+// The camera-side model of the one device description (common/config device_file.h), the same the localization
+// uses: a swimmer's helix and head, a rolling sphere's ball (drawn as its exact perspective outline).
+camera::DeviceGeometry renderGeometry(const DeviceSpec& spec) { return camera::deviceGeometry(spec); }
 
 void validate(const PlantCameras& cams, const PlantConfig& config) {
   const std::string where = (config.source_file.empty() ? std::string("plant config") : config.source_file) +

@@ -22,8 +22,8 @@ struct PlantCameras {
   bool enabled() const { return !rig.cameras.empty(); }
 };
 
-// Helix (turns, radius, pitch, filament radius) and head (radius, offset along x_h) of a device spec, in the
-// renderer's terms. Both use the centre line of seed ch.2 eq 4 with phi in [-n pi, n pi] about O_h.
+// The renderer's geometry of a device spec (camera::deviceGeometry): a swimmer's helix (turns, radius, pitch,
+// filament radius; centre line of seed ch.2 eq 4, phi in [-n pi, n pi] about O_h) and head; a sphere's ball.
 camera::DeviceGeometry renderGeometry(const DeviceSpec& spec);
 
 // Loads config.cameras_file (none: no cameras) and checks it against the plant. Throws ConfigError naming the

@@ -195,11 +195,10 @@ TEST(PlantDeviceFile, UnsupportedTypeIsAClearError) {
   const std::string e = errorOf([&] { loadDeviceSpec(p); });
   EXPECT_EQ(e, p + ":2: type: unsupported device type 'threaded_capsule' (accepted: helical_swimmer, rolling_sphere)");
   EXPECT_EQ(errorOf([&] { camera::loadDeviceGeometry(p); }), e);
-  // rolling_sphere (issue 9) loads for the plant; the localization has no camera-side model of it yet.
+  // rolling_sphere (issue 9) loads for the plant and, as a ball of its radius, for the localization.
   const std::string sphere = configPath("devices/rolling_sphere.yaml");
   EXPECT_EQ(loadDeviceSpec(sphere).type, DeviceType::kRollingSphere);
-  EXPECT_NE(errorOf([&] { camera::loadDeviceGeometry(sphere); }).find("has no camera-side geometry"),
-            std::string::npos);
+  EXPECT_EQ(camera::loadDeviceGeometry(sphere).shape, camera::BodyShape::kSphere);
   // Not a name at all.
   EXPECT_NE(errorOf([&] { loadDeviceSpec(writeTemp("dev_type_list.yaml", "type: [a]\n")); }).find("type: "),
             std::string::npos);

@@ -75,8 +75,10 @@ TEST(VisionDeviceFile, EveryShippedFileGivesTheDescriptionsGeometry) {
   for (const std::string& f : files) {
     SCOPED_TRACE(f);
     const rotamag::DeviceDescription d = rotamag::loadDeviceFile(f);
-    if (d.type != rotamag::DeviceType::kHelicalSwimmer) {  // no camera-side model of a sphere yet: a clear refusal
-      EXPECT_NE(errorOf([&] { loadDeviceGeometry(f); }).find("has no camera-side geometry"), std::string::npos);
+    if (d.type == rotamag::DeviceType::kRollingSphere) {  // a ball of the file's radius (test_convex_outline.cpp)
+      const DeviceGeometry g = loadDeviceGeometry(f);
+      EXPECT_EQ(g.shape, BodyShape::kSphere);
+      EXPECT_EQ(g.body_radius, d.sphere_radius);
       continue;
     }
     const DeviceGeometry g = loadDeviceGeometry(f);

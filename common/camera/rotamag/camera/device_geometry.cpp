@@ -13,6 +13,12 @@ constexpr double kPi = 3.14159265358979323846;
 
 void DeviceGeometry::validate() const {
   auto bad = [](const std::string& why) { throw ConfigError("device geometry: " + why); };
+  if (shape != BodyShape::kHelix) {
+    if (!(body_radius > 0 && body_radius < 0.1)) bad("body radius must be in (0, 100 mm)");
+    if (shape == BodyShape::kCapsule && !(body_length >= 0 && body_length < 0.5))
+      bad("capsule length must be in [0, 500 mm)");
+    return;
+  }
   if (!(turns > 0 && turns <= 50)) bad("turns must be in (0, 50]");
   if (!(helix_radius > 0 && helix_radius < 0.05)) bad("helix radius must be in (0, 50 mm)");
   if (!(pitch > 0 && pitch < 0.05)) bad("pitch must be in (0, 50 mm)");
@@ -36,8 +42,27 @@ std::vector<Eigen::Vector3d> DeviceGeometry::sampleCentreLine(double spacing) co
 }
 
 double DeviceGeometry::boundingRadius() const {
+  if (shape == BodyShape::kSphere) return body_radius;
+  if (shape == BodyShape::kCapsule)
+    return ends == CapsuleEnds::kHemispherical ? body_length / 2 + body_radius : std::hypot(body_length / 2, body_radius);
   const double helix = std::hypot(helixLength() / 2, helix_radius) + filament_radius;
   return std::max(helix, std::abs(head_offset) + head_radius);
+}
+
+DeviceGeometry sphereGeometry(double radius) {
+  DeviceGeometry g;
+  g.shape = BodyShape::kSphere;
+  g.body_radius = radius;
+  return g;
+}
+
+DeviceGeometry capsuleGeometry(double radius, double length, CapsuleEnds ends) {
+  DeviceGeometry g;
+  g.shape = BodyShape::kCapsule;
+  g.body_radius = radius;
+  g.body_length = length;
+  g.ends = ends;
+  return g;
 }
 
 DeviceGeometry deviceGeometry(const rotamag::DeviceDescription& d) {
@@ -52,7 +77,8 @@ DeviceGeometry deviceGeometry(const rotamag::DeviceDescription& d) {
       g.head_offset = d.head_offset;
       return g;
     case rotamag::DeviceType::kRollingSphere:
-      break;  // the localization's silhouette model is the helix's; a sphere is not localized yet (issue 9)
+      // The description's own radius (its CameraAppearance carries it as a head of zero offset).
+      return sphereGeometry(d.sphere_radius);
   }
   throw ConfigError((d.source_file.empty() ? std::string("device") : d.source_file) + ": type: '" +
                     rotamag::deviceTypeName(d.type) + "' has no camera-side geometry");
@@ -63,7 +89,7 @@ DeviceGeometry loadDeviceGeometry(const std::string& path) {
   try {
     g.validate();
   } catch (const ConfigError& e) {
-    throw ConfigError(path + ": helix/head: " + e.what());
+    throw ConfigError(path + (g.convex() ? ": body: " : ": helix/head: ") + e.what());
   }
   return g;
 }

@@ -12,6 +12,7 @@ namespace {
 constexpr int kShift = 4;               // cv::circle fractional bits: 1/16 px positions and radii
 constexpr double kScale = 1 << kShift;
 constexpr size_t kNormalTable = 1 << 16;
+constexpr int kSuper = 8;               // supersampling of convex outlines (1/64 px^2 area steps)
 }  // namespace
 
 SilhouetteRenderer::SilhouetteRenderer(const CameraModel& camera, const RenderSettings& settings,
@@ -38,7 +39,8 @@ SilhouetteRenderer::SilhouetteRenderer(const CameraModel& camera, const RenderSe
   }
   blurred_.create(camera_.height, camera_.width, CV_8UC1);
   reseed(settings_.seed);
-  samplesFor(&default_geometry_);
+  if (!default_geometry_.convex()) samplesFor(&default_geometry_);
+  poly_.resize(1);
   updateLuts();
 }
 
@@ -87,6 +89,50 @@ void SilhouetteRenderer::drawDevice(const DevicePlacement& d, cv::Mat& img, cv::
   const DeviceGeometry& g = d.geometry ? *d.geometry : default_geometry_;
   const Eigen::Vector3d centre_cam = camera_.toCamera(d.position);
   if (centre_cam.z() <= g.boundingRadius() * 2) return;  // behind or touching the lens
+  if (g.convex()) {
+    const Eigen::Vector3d axis = d.orientation.normalized().toRotationMatrix().col(0);
+    if (!outline_.compute(camera_, g, d.position, axis)) return;
+    const auto& o = outline_.outline();
+    auto& poly = poly_[0];
+    poly.resize(o.size());
+    double umin = 1e9, umax = -1e9, vmin = 1e9, vmax = -1e9;
+    for (size_t i = 0; i < o.size(); ++i) {
+      umin = std::min(umin, o[i].x), umax = std::max(umax, o[i].x);
+      vmin = std::min(vmin, o[i].y), vmax = std::max(vmax, o[i].y);
+    }
+    if (umax < -2 || vmax < -2 || umin > img.cols + 2 || vmin > img.rows + 2) return;  // out of view
+    // Exact area coverage: the outline is filled (no anti-aliasing, whose edge lines grow a polygon by ~0.5 px)
+    // in a patch supersampled kSuper x kSuper, averaged down (INTER_AREA) and blended towards the silhouette.
+    const cv::Rect box = cv::Rect(cvFloor(umin) - 1, cvFloor(vmin) - 1, cvCeil(umax - umin) + 3,
+                                  cvCeil(vmax - vmin) + 3) & cv::Rect(0, 0, img.cols, img.rows);
+    if (box.area() <= 0) return;
+    // Hi-res pixel centres: low-res coordinate x maps to (x - box.x + 0.5) kSuper - 0.5.
+    for (size_t i = 0; i < o.size(); ++i)
+      poly[i] = cv::Point(cvRound(((o[i].x - box.x + 0.5) * kSuper - 0.5) * kScale),
+                          cvRound(((o[i].y - box.y + 0.5) * kSuper - 0.5) * kScale));
+    // Buffers grow to the largest patch seen and are reused through views (no allocation in steady state).
+    if (hires_.rows < box.height * kSuper || hires_.cols < box.width * kSuper) {
+      hires_.create(std::max(hires_.rows, box.height * kSuper), std::max(hires_.cols, box.width * kSuper), CV_8UC1);
+      coverage_.create(hires_.rows / kSuper, hires_.cols / kSuper, CV_8UC1);
+    }
+    cv::Mat hires = hires_(cv::Rect(0, 0, box.width * kSuper, box.height * kSuper));
+    cv::Mat coverage = coverage_(cv::Rect(0, 0, box.width, box.height));
+    hires.setTo(0);
+    cv::fillPoly(hires, poly_, cv::Scalar(255), cv::LINE_8, kShift);
+    cv::resize(hires, coverage, box.size(), 0, 0, cv::INTER_AREA);
+    const float dark = static_cast<float>(settings_.silhouette_level);
+    for (int v = 0; v < box.height; ++v) {
+      uint8_t* row = img.ptr<uint8_t>(box.y + v) + box.x;
+      const uint8_t* cov = coverage.ptr<uint8_t>(v);
+      for (int u = 0; u < box.width; ++u) {
+        if (cov[u] == 0) continue;
+        const float c = cov[u] / 255.0f;
+        row[u] = static_cast<uint8_t>(row[u] + (dark - row[u]) * c + 0.5f);
+      }
+    }
+    dirty = dirty.area() > 0 ? (dirty | box) : box;
+    return;
+  }
   const auto& body = samplesFor(d.geometry);
   const Eigen::Matrix3d rot = d.orientation.normalized().toRotationMatrix();
   world_.resize(body.size() + 1);

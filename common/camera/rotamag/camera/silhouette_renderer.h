@@ -1,6 +1,7 @@
 #pragma once
 // Renders what a backlit camera sees of the vial (seed ch.2 sec.4.1): a bright, slightly vignetted backlight
-// with each device as a dark silhouette (the helical filament as a tube, the head as a sphere), then optical
+// with each device as a dark silhouette (the helical filament as a tube, the head as a sphere; a sphere or capsule
+// as its exact perspective outline, convex_outline.h, with exact area coverage), then optical
 // blur, exposure scaling, shot and read noise (seeded) and clipping to mono8. One renderer per camera; its
 // buffers are allocated once, so render() does not touch the heap in steady state.
 #include <array>
@@ -12,6 +13,7 @@
 
 #include "rotamag/camera/camera_model.h"
 #include "rotamag/camera/camera_rig.h"
+#include "rotamag/camera/convex_outline.h"
 #include "rotamag/camera/device_geometry.h"
 
 namespace rotamag::camera {
@@ -55,6 +57,9 @@ class SilhouetteRenderer {
   std::vector<std::pair<const DeviceGeometry*, std::vector<cv::Point3d>>> samples_;  // helix frame, per geometry
   std::vector<cv::Point3d> world_;
   std::vector<cv::Point2d> px_;
+  ConvexOutline outline_;
+  std::vector<std::vector<cv::Point>> poly_;
+  cv::Mat hires_, coverage_;  // supersampled outline fill and its area average
   std::array<float, 256> gain_lut_{};
   std::array<float, 256> sigma_lut_{};
   std::vector<float> normals_;  // standard normal deviates drawn once from the seed

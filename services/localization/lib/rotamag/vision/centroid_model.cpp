@@ -16,6 +16,13 @@ constexpr int kFirstReliable = 2;  // below 10 deg the axis is foreshortened to 
 
 CentroidModel CentroidModel::calibrate(const camera::DeviceGeometry& geometry, const camera::CameraModel& reference,
                                        const SegmentationSettings& segmentation, const camera::RenderSettings& render) {
+  CentroidModel model;
+  model.geometry_ = geometry;
+  if (geometry.shape == camera::BodyShape::kSphere) {
+    // Round from every side: no offset, no roll variance, one extent (2 r); no axis to invert it for.
+    for (int k = 0; k < kAngles; ++k) model.length_[k] = 2 * geometry.body_radius + 1e-9 * k;
+    return model;
+  }
   const double distance = std::max(reference.centre().norm(), 20 * geometry.boundingRadius());
   // Viewing along +y from -distance, image down = -z: x_h = (sin a, cos a, 0) makes angle a with the ray.
   const camera::CameraModel cam = camera::lookAtCamera("centroid_model", {0, -distance, 0}, {0, 0, 0}, {0, 0, -1},
@@ -30,7 +37,6 @@ CentroidModel CentroidModel::calibrate(const camera::DeviceGeometry& geometry, c
   BlobDetector detector(cam, seg);
   const double scale = cam.fx() / distance;  // px per m at O_h
 
-  CentroidModel model;
   cv::Mat frame;
   std::vector<camera::DevicePlacement> devices(1);
   devices[0].geometry = &geometry;
@@ -76,6 +82,11 @@ CentroidModel CentroidModel::calibrate(const camera::DeviceGeometry& geometry, c
     model.perp_var_[k] = std::max(0.0, sum_t2 / used - (sum_t / used) * (sum_t / used));
   }
   for (int k = 0; k < kFirstReliable; ++k) model.offset_[k] = model.offset_[kFirstReliable];
+  if (geometry.convex()) {
+    // Symmetric end to end and about its axis: the rendered offsets are zero up to pixel noise; set them so.
+    model.offset_.fill(0.0);
+    model.perp_.fill(0.0);
+  }
   // Viewed along the axis the chiral offset has no defined direction; it fades to zero there.
   model.perp_[0] = 0;
   // The extent must grow with alpha to be inverted; keep it monotonic.

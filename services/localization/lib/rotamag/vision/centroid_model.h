@@ -6,6 +6,9 @@
 // viewing ray. They, and the silhouette's extent along the axis, are calibrated once per geometry by rendering
 // the device with the project's silhouette renderer at alpha = 0..90 deg and 12 roll angles about x_h and
 // segmenting exactly as the pipeline does; the roll average removes the helix phase, which is not observed.
+// A convex body (sphere, capsule) is symmetric about its centre: its tables are zero offsets (the capsule's
+// extent is still calibrated, for sin(alpha)); what shifts its centroid is perspective and distortion, which
+// the estimator computes per camera from the exact outline (camera::ConvexOutline). A sphere needs no renders.
 #include <array>
 
 #include "rotamag/vision/blob_detector.h"
@@ -36,12 +39,16 @@ class CentroidModel {
   // and across it [m^2 at the device]: the model error of one camera's centroid.
   double alongVariance(double cos_alpha) const { return lookup(along_var_, cos_alpha); }
   double perpendicularVariance(double cos_alpha) const { return lookup(perp_var_, cos_alpha); }
+  // The geometry it was calibrated for (the estimator draws convex outlines from it).
+  const camera::DeviceGeometry& geometry() const { return geometry_; }
+  bool axisObservable() const { return geometry_.axisObservable(); }
   const std::array<double, kAngles>& table() const { return offset_; }
   const std::array<double, kAngles>& perpendicularTable() const { return perp_; }
   const std::array<double, kAngles>& lengthTable() const { return length_; }
 
  private:
   static double lookup(const std::array<double, kAngles>& table, double cos_alpha);
+  camera::DeviceGeometry geometry_;
   std::array<double, kAngles> offset_{};  // s at alpha_k = 5 k deg [m]
   std::array<double, kAngles> perp_{};    // t at alpha_k [m]
   std::array<double, kAngles> length_{};  // extent at alpha_k [m]

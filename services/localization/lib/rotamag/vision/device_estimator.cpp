@@ -80,8 +80,76 @@ Eigen::Vector3d unitQuadraticMin(const Eigen::Matrix3d& q, const Eigen::Vector3d
 
 }  // namespace
 
+cv::Point2d DeviceEstimator::convexShift(int c, const camera::DeviceGeometry& g, const Eigen::Vector3d& p,
+                                         const Eigen::Vector3d& x) const {
+  const Eigen::Vector3d axis = x.norm() > 0.5 ? Eigen::Vector3d(x.normalized()) : Eigen::Vector3d::UnitX();
+  if (!outline_.compute(cameras_[c], g, p, axis)) return {0, 0};
+  return outline_.centroid() - cameras_[c].project(p);
+}
+
+Eigen::Vector3d DeviceEstimator::centreRay(int c, const Blob& b, const camera::DeviceGeometry& g,
+                                           const Eigen::Vector3d& p, const Eigen::Vector3d& x) const {
+  px_.assign(1, b.centroid - convexShift(c, g, p, x));
+  cameras_[c].undistort(px_, norm_);
+  return (rot_[c].transpose() * Eigen::Vector3d(norm_[0].x, norm_[0].y, 1.0)).normalized();
+}
+
+bool DeviceEstimator::estimateSphere(const Observation* obs, int n, const CentroidModel& model,
+                                     const Eigen::Vector3d& first, DeviceEstimate& out) const {
+  // The centre is the point nearest to every centre ray, each weighted by its pixel floor at the device.
+  constexpr int kIterations = 4;
+  const camera::DeviceGeometry& g = model.geometry();
+  Eigen::Vector3d ray[8];
+  double w[8];
+  for (int i = 0; i < n; ++i) {
+    const int c = obs[i].camera;
+    const double depth = (first - centre_[c]).norm();
+    const double floor_m = settings_.pixel_sigma_floor * depth / (0.5 * (cameras_[c].fx() + cameras_[c].fy()));
+    w[i] = 1.0 / (floor_m * floor_m);
+  }
+  Eigen::Vector3d p = first;
+  Eigen::Matrix3d a_sum;
+  double chi2 = 0;
+  for (int it = 0; it < kIterations; ++it) {
+    a_sum.setZero();
+    Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+    for (int i = 0; i < n; ++i) {
+      const int c = obs[i].camera;
+      ray[i] = centreRay(c, *obs[i].blob, g, p, Eigen::Vector3d::Zero());
+      const Eigen::Matrix3d proj = Eigen::Matrix3d::Identity() - ray[i] * ray[i].transpose();
+      a_sum += w[i] * proj;
+      rhs += w[i] * proj * centre_[c];
+    }
+    const Eigen::FullPivLU<Eigen::Matrix3d> lu(a_sum);
+    if (!lu.isInvertible()) return false;
+    p = lu.solve(rhs);
+    chi2 = 0;
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d e = (Eigen::Matrix3d::Identity() - ray[i] * ray[i].transpose()) * (p - centre_[obs[i].camera]);
+      chi2 += w[i] * e.squaredNorm();
+    }
+  }
+  double sq = 0;
+  for (int i = 0; i < n; ++i) {
+    const cv::Point2d pred = predictCentroid(obs[i].camera, p, Eigen::Vector3d::Zero(), false, model);
+    const cv::Point2d d = pred - obs[i].blob->centroid;
+    sq += d.x * d.x + d.y * d.y;
+  }
+  out.position = p;
+  out.cameras = n;
+  out.rms_px = std::sqrt(sq / n);
+  out.covariance = std::max(1.0, chi2 / std::max(1, 2 * n - 3)) * a_sum.inverse();
+  out.axis = Eigen::Vector3d::Zero();
+  out.axis_covariance.setZero();
+  out.axis_valid = false;
+  out.sign_confidence = 0;
+  return true;
+}
+
 cv::Point2d DeviceEstimator::predictCentroid(int c, const Eigen::Vector3d& p, const Eigen::Vector3d& axis,
                                              bool axis_valid, const CentroidModel& model) const {
+  const camera::DeviceGeometry& g = model.geometry();
+  if (g.convex() && (axis_valid || !g.axisObservable())) return cameras_[c].project(p) + convexShift(c, g, p, axis);
   if (!axis_valid) return cameras_[c].project(p);
   const Eigen::Vector3d ray = (p - centre_[c]).normalized();
   return cameras_[c].project(p + centroidOffset(model, ray, axis));
@@ -102,6 +170,7 @@ bool DeviceEstimator::estimate(const Observation* obs, int n, const CentroidMode
   if (std::abs(hom(3)) < 1e-12) return false;
   const Eigen::Vector3d first(hom(0) / hom(3), hom(1) / hom(3), hom(2) / hom(3));
   out.centroid_point = first;
+  if (!model.axisObservable()) return estimateSphere(obs, n, model, first, out);
 
   // 2. Axis.
   Eigen::Vector3d ray[kMaxCameras], across[kMaxCameras];
@@ -228,15 +297,25 @@ bool DeviceEstimator::estimate(const Observation* obs, int n, const CentroidMode
   }
   out.axis = axis;
 
-  const double chi2 = solvePosition(axis, out.position);
+  double chi2 = solvePosition(axis, out.position);
   if (!std::isfinite(chi2)) return false;
+  const camera::DeviceGeometry& g = model.geometry();
+  if (g.convex()) {
+    // Perspective and distortion shift of a fat body's centroid: rays through the centre, intersected again.
+    for (int it = 0; it < 3 && std::isfinite(chi2); ++it) {
+      for (int i = 0; i < n; ++i) ray[i] = centreRay(obs[i].camera, *obs[i].blob, g, out.position, axis);
+      chi2 = solvePosition(axis, out.position);
+    }
+    if (!std::isfinite(chi2)) return false;
+  }
 
   // 4. Residuals and covariance: the model covariance, inflated when the residuals say it is optimistic.
   double sq = 0;
   for (int i = 0; i < n; ++i) {
     const Blob& b = *obs[i].blob;
     const int c = obs[i].camera;
-    const cv::Point2d pred = cameras_[c].project(out.position + offset[i]);
+    const cv::Point2d pred = g.convex() ? predictCentroid(c, out.position, axis, true, model)
+                                        : cameras_[c].project(out.position + offset[i]);
     sq += (pred.x - b.centroid.x) * (pred.x - b.centroid.x) + (pred.y - b.centroid.y) * (pred.y - b.centroid.y);
   }
   out.cameras = n;

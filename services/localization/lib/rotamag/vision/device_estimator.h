@@ -15,12 +15,20 @@
 //     centroid (the roll variance along and across the projected axis plus a pixel floor);
 //  4. covariance: the inverse of the summed weights (the triangulation geometry), scaled up by chi^2 / dof of
 //     the residuals when they exceed the model.
+// Convex bodies (camera::DeviceGeometry::convex(): sphere, capsule) have no head and no chirality, but their
+// silhouette centroid is not the image of their centre (perspective: a ball's outline is an ellipse centred
+// outward of the centre's image; and distortion over a blob tens of px wide). Step 3 then iterates: camera i's
+// shift = centroid of the exact outline at the current estimate - image of the centre (camera::ConvexOutline),
+// the measured centroid minus that shift gives the ray through the centre, and the rays are intersected again
+// (a fixed point; the shift changes by << 1 px between iterations). A sphere has no observable axis: steps 2
+// is skipped, axis_valid = false and the axis is zero.
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "rotamag/vision/blob_detector.h"
 #include "rotamag/camera/camera_model.h"
+#include "rotamag/camera/convex_outline.h"
 #include "rotamag/vision/centroid_model.h"
 
 namespace rotamag::vision {
@@ -44,7 +52,7 @@ struct DeviceEstimate {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();    // O_h [m]
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // [m^2]
   Eigen::Vector3d centroid_point = Eigen::Vector3d::Zero();  // triangulated centroids (uncorrected) [m]
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();       // x_h (unit)
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();       // x_h (unit); zero for a sphere (axis_valid false)
   Eigen::Matrix3d axis_covariance = Eigen::Matrix3d::Zero();
   bool axis_valid = false;
   double sign_confidence = 0;                            // 0..1
@@ -61,15 +69,27 @@ class DeviceEstimator {
   bool estimate(const Observation* obs, int n, const CentroidModel& model, const Eigen::Vector3d* prior_axis,
                 DeviceEstimate& out) const;
 
-  // The image point where camera `c` should see the centroid of a device at O_h = p with axis x_h = axis.
+  // The image point where camera `c` should see the centroid of a device at O_h = p with axis x_h = axis (a
+  // convex body: the centroid of its exact outline).
   cv::Point2d predictCentroid(int c, const Eigen::Vector3d& p, const Eigen::Vector3d& axis, bool axis_valid,
                               const CentroidModel& model) const;
 
  private:
+  // Camera c's centroid shift of a convex body at p with axis x [px]: outline centroid - image of p.
+  cv::Point2d convexShift(int c, const camera::DeviceGeometry& g, const Eigen::Vector3d& p,
+                          const Eigen::Vector3d& x) const;
+  // Unit ray from camera c through its measured centroid with the convex shift at (p, x) removed.
+  Eigen::Vector3d centreRay(int c, const Blob& b, const camera::DeviceGeometry& g, const Eigen::Vector3d& p,
+                            const Eigen::Vector3d& x) const;
+  bool estimateSphere(const Observation* obs, int n, const CentroidModel& model, const Eigen::Vector3d& first,
+                      DeviceEstimate& out) const;
+
   const std::vector<camera::CameraModel>& cameras_;
   EstimatorSettings settings_;
   std::vector<Eigen::Matrix3d> rot_;
   std::vector<Eigen::Vector3d> centre_;
+  mutable camera::ConvexOutline outline_;  // scratch (one estimator per localizer thread)
+  mutable std::vector<cv::Point2d> px_, norm_;
 };
 
 }  // namespace rotamag::vision

@@ -10,7 +10,8 @@ namespace rotamag::vision {
 namespace {
 
 bool sameGeometry(const camera::DeviceGeometry& a, const camera::DeviceGeometry& b) {
-  return a.turns == b.turns && a.helix_radius == b.helix_radius && a.pitch == b.pitch &&
+  return a.shape == b.shape && a.body_radius == b.body_radius && a.body_length == b.body_length &&
+         a.ends == b.ends && a.turns == b.turns && a.helix_radius == b.helix_radius && a.pitch == b.pitch &&
          a.filament_radius == b.filament_radius && a.head_radius == b.head_radius && a.head_offset == b.head_offset;
 }
 
