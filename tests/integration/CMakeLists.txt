@@ -44,6 +44,16 @@ if(TARGET rotamag-localization)
   endforeach()
 endif()
 
+# The magnet rig's cameras: plant (plant_magnet.yaml) + localization (localization_magnet.yaml), the rolling sphere.
+if(TARGET rotamag-localization)
+  add_executable(integration_magnet_cameras magnet_cameras_test.cpp)
+  target_link_libraries(integration_magnet_cameras PRIVATE rotamag_test_support GTest::gtest_main)
+  add_dependencies(integration_magnet_cameras rotamag-plant-sim rotamag-localization)
+  rotamag_integration_test(integration_magnet_cameras MagnetCameras.RollingSpherePosesMatchGroundTruth)
+  set_tests_properties(integration_magnet_cameras.MagnetCameras.RollingSpherePosesMatchGroundTruth PROPERTIES
+                       RESOURCE_LOCK stack)
+endif()
+
 # The simulated clock: determinism, paced vs simulated physics, a stalled drive stalls the clock.
 if(TARGET rotamag-localization)
   add_executable(integration_sim_clock sim_clock_test.cpp)

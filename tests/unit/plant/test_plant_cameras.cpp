@@ -9,6 +9,7 @@
 
 #include "plant_cameras.h"
 #include "plant_test_util.h"
+#include "rotamag/camera/convex_outline.h"
 #include "rotamag/camera/silhouette_renderer.h"
 
 namespace rotamag::plant {
@@ -203,6 +204,38 @@ TEST(PlantCameras, RenderedSilhouetteHasTheSizeOfTheSimulatedDevice) {
   extent(g_sphere, w, h);
   EXPECT_NEAR(w, 2e-3 * px_per_m, 2.0);  // 64 px
   EXPECT_NEAR(h, 2e-3 * px_per_m, 2.0);
+}
+
+// The magnet bench (issue 9): plant_magnet.yaml names the stereo pair of cameras_magnet.yaml and the cameras draw
+// the simulated sphere as a ball of its file's radius; at its start (resting below the magnet) each camera sees a
+// disc of the area of its exact perspective outline.
+TEST(PlantCameras, MagnetPlantRendersTheSphereInTheMagnetRig) {
+  const PlantConfig c = loadPlantConfig(configPath("plant_magnet.yaml"));
+  EXPECT_NE(c.cameras_file.find("deploy/config/cameras_magnet.yaml"), std::string::npos) << c.cameras_file;
+  const PlantCameras cams = loadPlantCameras(c);
+  ASSERT_TRUE(cams.enabled());
+  ASSERT_EQ(cams.rig.cameras.size(), 2u);
+  EXPECT_EQ(cams.rig.cameras[0].model.camera_id, "camera_left");
+  EXPECT_EQ(cams.rig.cameras[1].model.camera_id, "camera_right");
+  ASSERT_EQ(cams.geometry.size(), 1u);
+  const camera::DeviceGeometry& g = cams.geometry[0];
+  EXPECT_EQ(g.shape, camera::BodyShape::kSphere);
+  EXPECT_DOUBLE_EQ(g.body_radius, 6.35e-3);
+  for (const camera::RigCamera& rc : cams.rig.cameras) {
+    camera::SilhouetteRenderer r(rc.model, cams.rig.render, g, rc.exposure_time);
+    r.setNoise(false);
+    std::vector<camera::DevicePlacement> d(1);
+    d[0].position = c.devices[0].initial_position;
+    d[0].geometry = &g;
+    std::vector<uint8_t> img(static_cast<std::size_t>(rc.model.width) * rc.model.height);
+    r.render(d, img.data());
+    int dark = 0;
+    for (uint8_t v : img) dark += v < 0.5 * (cams.rig.render.background_level + cams.rig.render.silhouette_level);
+    camera::ConvexOutline outline;
+    ASSERT_TRUE(outline.compute(rc.model, g, d[0].position, Eigen::Vector3d::UnitX()));
+    EXPECT_NEAR(dark, outline.area(), 0.03 * outline.area()) << rc.model.camera_id;  // ~ 900 px^2
+    EXPECT_GT(outline.area(), 500.0);
+  }
 }
 
 }  // namespace

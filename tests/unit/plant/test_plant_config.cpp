@@ -128,9 +128,11 @@ TEST(PlantDeviceFile, EveryShippedFileLoadsForThePlantAndTheLocalizationWithTheS
     SCOPED_TRACE(f);
     const DeviceSpec s = loadDeviceSpec(f);
     const DeviceDescription d = loadDeviceFile(f);
-    if (s.type == DeviceType::kRollingSphere) {  // rolling_sphere.yaml: the plant's only (no camera-side model yet)
+    if (s.type == DeviceType::kRollingSphere) {  // rolling_sphere.yaml: the localization sees a ball of its radius
       EXPECT_NO_THROW(device::makeDeviceModel(s, DeviceEnvironment{}));
-      EXPECT_THROW(camera::loadDeviceGeometry(f), ConfigError);
+      const camera::DeviceGeometry g = camera::loadDeviceGeometry(f);
+      EXPECT_EQ(g.shape, camera::BodyShape::kSphere);
+      EXPECT_EQ(g.body_radius, s.sphere_radius);
       continue;
     }
     ++swimmers;
