@@ -80,15 +80,15 @@ TEST(MagnetCameras, RollingSpherePosesMatchGroundTruth) {
   while (!pose_reader->latest() && seconds() - t0 < 60) std::this_thread::sleep_for(50ms);
   ASSERT_TRUE(pose_reader->latest().has_value()) << "no pose within 60 s\n" << logs();
 
-  // Spin the magnet (plant_magnet.yaml: spin axis x, 15.6 cm above the sphere's centre) at 1 rad/s for 6 s,
-  // below ch.4 eq 20's 1.96 rad/s: the sphere rolls along y at up to r w = 6.35 mm/s.
+  // Spin the magnet (plant_magnet.yaml: spin axis x, 15.6 cm above the sphere's centre) at 1 rad/s for 4 s,
+  // below ch.4 eq 20's 1.96 rad/s: the sphere rolls along y at up to r w = 6.35 mm/s, ~25 mm (inside the tank).
   {
     std::lock_guard<std::mutex> lock(mutex);
     recording = true;
   }
   const double rate = 1.0;
   t0 = seconds();
-  while (seconds() - t0 < 6.0) {
+  while (seconds() - t0 < 4.0) {
     msg::MagnetCommand c;
     c.header().stamp_ns(rdds::nowNs());
     c.position().x(0.0);
@@ -104,8 +104,8 @@ TEST(MagnetCameras, RollingSpherePosesMatchGroundTruth) {
   std::this_thread::sleep_for(500ms);  // the last frames through the localization
   std::lock_guard<std::mutex> lock(mutex);
   recording = false;
-  ASSERT_GT(truth.size(), 500u) << logs();
-  ASSERT_GT(poses.size(), 90u) << "expected ~30 poses/s\n" << logs();
+  ASSERT_GT(truth.size(), 400u) << logs();
+  ASSERT_GT(poses.size(), 80u) << "expected ~30 poses/s\n" << logs();
   const double travelled = (truth.back().p - truth.front().p).norm();
   EXPECT_GT(travelled, 5e-3) << "the sphere did not roll\n" << logs();
   // Ground truth at each pose's frame stamp (linear interpolation between the 200 Hz samples).
@@ -124,7 +124,7 @@ TEST(MagnetCameras, RollingSpherePosesMatchGroundTruth) {
       }
     }
   }
-  ASSERT_GT(n, 90u) << "pose stamps do not match ground-truth stamps";
+  ASSERT_GT(n, 80u) << "pose stamps do not match ground-truth stamps";
   const double rms = std::sqrt(sum2 / n);
   std::printf("magnet rig: sphere rolled %.1f mm; centre RMS %.1f um, max %.1f um over %zu poses; %zu track(s)\n",
               travelled * 1e3, rms * 1e6, worst * 1e6, n, tracks.size());
