@@ -20,12 +20,14 @@ segmentation:
   max_area_px: 40000        # a capsule side-on (~ 30 x 120 px) fits; a hand over the panel does not
   merge_gap_px: 2           # one convex silhouette per device: nothing to merge
   border_margin_px: 2
+  subpixel_centroid: true   # grey-level centroid: edge pixels weighted by darkness (the binary one is quantized)
+  subpixel_ramp: 60         # [DN] weights ramp over threshold -+ this (50..170)
   roi_margin_px: 20
   full_frame_interval: 15
 
 stereo:
-  max_reprojection_px: 3    # the perspective-corrected centre reprojects within ~0.1 px; false pairs do not
-  pixel_sigma_floor: 0.1    # [px] centroid noise of a ~ 900 px^2 disc (measured 0.02..0.05 px)
+  max_reprojection_px: 3    # the perspective-corrected centre reprojects within ~0.01 px; false pairs do not
+  pixel_sigma_floor: 0.05   # [px] centroid noise of a ~ 900 px^2 disc, grey-level centroid (measured ~0.015 px)
   axis_sigma: 0.03          # [rad] (capsules)
   gate_px: 20
   consistency_weight: 0.05

@@ -128,8 +128,10 @@ TEST(MagnetCameras, RollingSpherePosesMatchGroundTruth) {
   const double rms = std::sqrt(sum2 / n);
   std::printf("magnet rig: sphere rolled %.1f mm; centre RMS %.1f um, max %.1f um over %zu poses; %zu track(s)\n",
               travelled * 1e3, rms * 1e6, worst * 1e6, n, tracks.size());
-  EXPECT_LT(rms, 60e-6);
-  EXPECT_LT(worst, 200e-6);
+  // Unit tests on the same rig measure ~6 um RMS; here the plant's timing and the interpolation of 200 Hz ground
+  // truth at 6 mm/s add little (measured 5.6 um RMS, 12 um max).
+  EXPECT_LT(rms, 20e-6);
+  EXPECT_LT(worst, 50e-6);
   EXPECT_EQ(tracks.size(), 1u);
   EXPECT_EQ(with_axis, 0);
   EXPECT_EQ(other_ids, 0);

@@ -155,10 +155,10 @@ TEST(MagnetRig, SphereCentreOnAGridOverTheFloor) {
   std::printf("sphere centre over the floor (%d positions): RMS %.1f um, max %.1f um; centroids triangulated "
               "without the perspective correction: RMS %.1f um, max %.1f um; reprojection RMS %.3f px\n",
               n, rms * 1e6, worst * 1e6, rms_raw * 1e6, worst_raw * 1e6, std::sqrt(sq_px / n));
-  EXPECT_LT(rms, 30e-6);
-  EXPECT_LT(worst, 80e-6);
-  // The correction is what makes the bound: the bare centroids are biased outward by perspective/distortion.
-  EXPECT_LT(rms, rms_raw);
+  EXPECT_LT(rms, 10e-6);
+  EXPECT_LT(worst, 25e-6);
+  // The correction is what makes the bound: the bare centroids are shifted outward by perspective/distortion.
+  EXPECT_GT(rms_raw, 3 * rms);
   EXPECT_LT(bias.norm(), 0.5 * bias_raw.norm());
 }
 
@@ -212,12 +212,12 @@ TEST(MagnetRig, TracksTheRollingSphereWithOneIdAndNoAxis) {
     ++n;
     // The covariance says how well the centre is known: 4 sigma in the worst direction covers the error.
     const double sigma_max = std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(poses[0].covariance).eigenvalues().maxCoeff());
-    EXPECT_LT(err, 4 * sigma_max + 20e-6) << "frame " << k;
+    EXPECT_LT(err, 4 * sigma_max) << "frame " << k;
   }
   const double rms = std::sqrt(sq / n);
   std::printf("rolled path: centre RMS %.1f um, max %.1f um over %d frames, one track (%u)\n", rms * 1e6,
               worst * 1e6, n, track);
-  EXPECT_LT(rms, 30e-6);
+  EXPECT_LT(rms, 10e-6);
   EXPECT_EQ(loc.counters().rejected_workspace + loc.counters().rejected_jump, 0u);
 }
 

@@ -113,6 +113,21 @@ void BlobDetector::detectInRoi(const cv::Mat& gray, const cv::Rect& roi) {
                          box.y + box.height - 1 >= gray.rows - 1 - m;
     }
     b.centroid = {m10 / m00, m01 / m00};
+    if (settings_.subpixel_centroid) {
+      const cv::Rect grown = cv::Rect(box.x - 2, box.y - 2, box.width + 4, box.height + 4) & roi;
+      const double hi = level + settings_.subpixel_ramp, lo = level - settings_.subpixel_ramp;
+      double sw = 0, su = 0, sv = 0;
+      for (int v = grown.y; v < grown.y + grown.height; ++v) {
+        const uint8_t* row = gray.ptr<uint8_t>(v);
+        for (int u = grown.x; u < grown.x + grown.width; ++u) {
+          const double w = std::clamp((hi - row[u]) / (hi - lo), 0.0, 1.0);
+          sw += w;
+          su += w * u;
+          sv += w * v;
+        }
+      }
+      if (sw > 0) b.centroid = {su / sw, sv / sw};
+    }
     // Central second moments -> principal axes.
     const double cxx = m20 / m00 - b.centroid.x * b.centroid.x;
     const double cxy = m11 / m00 - b.centroid.x * b.centroid.y;

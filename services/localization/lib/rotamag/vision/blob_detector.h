@@ -23,6 +23,13 @@ struct SegmentationSettings {
   // it: its centroid, extent and axis are then biased, so it is flagged (Blob::touches_border) and not
   // measured. < 0 disables the check.
   double border_margin_px = 2.0;
+  // Grey-level centroid (convex devices): the binary centroid is quantized to the pixels the threshold keeps
+  // (<= 0.1 px on a 34 px disc). With this on, the centroid is the first moment of w(I) = clamp((hi - I) /
+  // (hi - lo), 0, 1) over the cluster's box grown by 2 px, lo/hi = threshold -+ subpixel_ramp: edge pixels count
+  // by how dark they are, so the moment follows the area coverage (blur preserves first moments). The helix's
+  // centroid model is calibrated on binary centroids: leave it off there.
+  bool subpixel_centroid = false;
+  double subpixel_ramp = 60.0;   // [DN] half-width of the ramp about the threshold
 };
 
 struct Blob {

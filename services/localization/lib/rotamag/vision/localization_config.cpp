@@ -45,7 +45,8 @@ LocalizationConfig loadLocalizationConfig(const std::string& path) {
   if (const YAML::Node n = root["segmentation"]; n.IsDefined()) {
     const std::string c = "segmentation";
     r.onlyKeys(n, c, {"threshold", "otsu_min", "otsu_max", "min_area_px", "max_area_px", "merge_gap_px",
-                      "border_margin_px", "roi_margin_px", "full_frame_interval"});
+                      "border_margin_px", "roi_margin_px", "full_frame_interval", "subpixel_centroid",
+                      "subpixel_ramp"});
     auto& g = s.segmentation;
     if (n["threshold"].IsDefined() && n["threshold"].IsScalar() && n["threshold"].as<std::string>() == "otsu")
       g.threshold = -1;
@@ -57,6 +58,8 @@ LocalizationConfig loadLocalizationConfig(const std::string& path) {
     g.max_area_px = r.number(n, c, "max_area_px", g.max_area_px, g.min_area_px, 1e8);
     g.merge_gap_px = r.number(n, c, "merge_gap_px", g.merge_gap_px, 0, 200);
     g.border_margin_px = r.number(n, c, "border_margin_px", g.border_margin_px, -1, 100);
+    g.subpixel_centroid = r.boolean(n, c, "subpixel_centroid", g.subpixel_centroid);
+    g.subpixel_ramp = r.number(n, c, "subpixel_ramp", g.subpixel_ramp, 1, 127);
     s.roi_margin_px = r.number(n, c, "roi_margin_px", s.roi_margin_px, 0, 1000);
     s.full_frame_interval = r.integer(n, c, "full_frame_interval", s.full_frame_interval, 0, 100000);
   }
