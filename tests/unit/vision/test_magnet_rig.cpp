@@ -6,7 +6,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <random>
+#include <sstream>
+#include <tuple>
 
 #include <Eigen/Eigenvalues>
 
@@ -276,4 +280,50 @@ TEST(MagnetRig, CapsuleCentreAndAxisLine) {
   // amplifies that (measured 2.8 deg RMS, 5.5 deg max).
   EXPECT_LT(rms_ang, 4.0);
   EXPECT_LT(worst_ang * 180 / kPi, 8.0);
+}
+
+TEST(MagnetRig, BadSubpixelSettingsAreErrorsNamingTheKey) {
+  // localization_magnet.yaml with its ramp set out of range, or the switch set to a non-boolean: refused with
+  // the file and key named, nothing loaded.
+  const std::string dir = std::string(ROTAMAG_VISION_TEST_TMP) + "/magnet_rig";
+  std::filesystem::create_directories(dir);
+  std::ifstream in(rotamag::configPath("localization_magnet.yaml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string base = text.str();
+  auto withLine = [&](const std::string& from, const std::string& to) {
+    std::string s = base;
+    const size_t at = s.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) s.replace(at, from.size(), to);
+    // Relative paths (cameras, device) stay resolvable from the temporary file.
+    const std::string cfg = rotamag::configPath("");
+    for (const char* key : {"cameras_file: ", "geometry: "}) {
+      const size_t k = s.find(key);
+      if (k != std::string::npos) s.insert(k + std::string(key).size(), cfg + "/");
+    }
+    const std::string path = dir + "/localization_bad.yaml";
+    std::ofstream(path) << s;
+    return path;
+  };
+  for (const auto& [from, to, key] :
+       std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"subpixel_ramp: 60", "subpixel_ramp: 0", "subpixel_ramp"},
+           {"subpixel_ramp: 60", "subpixel_ramp: 200", "subpixel_ramp"},
+           {"subpixel_centroid: true", "subpixel_centroid: maybe", "subpixel_centroid"}}) {
+    const std::string p = withLine(from, to);
+    try {
+      loadLocalizationConfig(p);
+      ADD_FAILURE() << "accepted " << to;
+    } catch (const rotamag::ConfigError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(p), std::string::npos) << what;
+      EXPECT_NE(what.find(key), std::string::npos) << what;
+    }
+  }
+  // The shipped file itself loads with the option on.
+  const LocalizationConfig ok = loadLocalizationConfig(rotamag::configPath("localization_magnet.yaml"));
+  EXPECT_TRUE(ok.settings.segmentation.subpixel_centroid);
+  EXPECT_DOUBLE_EQ(ok.settings.segmentation.subpixel_ramp, 60.0);
+  EXPECT_EQ(ok.devices[0].geometry.shape, BodyShape::kSphere);
 }
