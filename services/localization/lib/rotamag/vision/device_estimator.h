@@ -20,7 +20,7 @@
 // outward of the centre's image; and distortion over a blob tens of px wide). Step 3 then iterates: camera i's
 // shift = centroid of the exact outline at the current estimate - image of the centre (camera::ConvexOutline),
 // the measured centroid minus that shift gives the ray through the centre, and the rays are intersected again
-// (a fixed point; the shift changes by << 1 px between iterations). A sphere has no observable axis: steps 2
+// (a fixed point; the shift changes by << 1 px between iterations). A sphere has no observable axis: step 2
 // is skipped, axis_valid = false and the axis is zero.
 #include <vector>
 
