@@ -128,10 +128,19 @@ TEST(PlantDeviceFile, EveryShippedFileLoadsForThePlantAndTheLocalizationWithTheS
     SCOPED_TRACE(f);
     const DeviceSpec s = loadDeviceSpec(f);
     const DeviceDescription d = loadDeviceFile(f);
-    if (s.type == DeviceType::kRollingSphere || s.type == DeviceType::kThreadedCapsule) {
-      // rolling_sphere.yaml, threaded_capsule.yaml: the plant's only (no camera-side model yet)
+    if (s.type == DeviceType::kThreadedCapsule) {  // threaded_capsule.yaml: a capsule over the thread crests
       EXPECT_NO_THROW(device::makeDeviceModel(s, DeviceEnvironment{}));
-      EXPECT_THROW(camera::loadDeviceGeometry(f), ConfigError);
+      const camera::DeviceGeometry g = camera::loadDeviceGeometry(f);
+      EXPECT_EQ(g.shape, camera::BodyShape::kCapsule);
+      EXPECT_EQ(g.body_radius, 0.5 * s.capsule_diameter);
+      EXPECT_NEAR(g.body_length + 2 * g.body_radius, s.capsule_length, 1e-12);
+      continue;
+    }
+    if (s.type == DeviceType::kRollingSphere) {  // rolling_sphere.yaml: the localization sees a ball of its radius
+      EXPECT_NO_THROW(device::makeDeviceModel(s, DeviceEnvironment{}));
+      const camera::DeviceGeometry g = camera::loadDeviceGeometry(f);
+      EXPECT_EQ(g.shape, camera::BodyShape::kSphere);
+      EXPECT_EQ(g.body_radius, s.sphere_radius);
       continue;
     }
     ++swimmers;
@@ -198,11 +207,10 @@ TEST(PlantDeviceFile, UnsupportedTypeIsAClearError) {
   EXPECT_EQ(e, p + ":2: type: unsupported device type 'rolling_cylinder' (accepted: helical_swimmer, rolling_sphere, "
                "threaded_capsule)");
   EXPECT_EQ(errorOf([&] { camera::loadDeviceGeometry(p); }), e);
-  // rolling_sphere (issue 9) loads for the plant; the localization has no camera-side model of it yet.
+  // rolling_sphere (issue 9) loads for the plant and, as a ball of its radius, for the localization.
   const std::string sphere = configPath("devices/rolling_sphere.yaml");
   EXPECT_EQ(loadDeviceSpec(sphere).type, DeviceType::kRollingSphere);
-  EXPECT_NE(errorOf([&] { camera::loadDeviceGeometry(sphere); }).find("has no camera-side geometry"),
-            std::string::npos);
+  EXPECT_EQ(camera::loadDeviceGeometry(sphere).shape, camera::BodyShape::kSphere);
   // Not a name at all.
   EXPECT_NE(errorOf([&] { loadDeviceSpec(writeTemp("dev_type_list.yaml", "type: [a]\n")); }).find("type: "),
             std::string::npos);
