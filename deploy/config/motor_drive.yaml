@@ -1,5 +1,6 @@
 # Actuator-motor drive (rotamag-motor-drive): magnet setpoints -> magnet commands. docs/drive.md "Motor drive".
-# SI units (m, s, rad, rad/s); every key is optional (defaults as below), unknown keys are errors.
+# SI units (m, s, rad, rad/s); every key is optional (defaults as below, except shutdown_ramp_time and the workspace,
+# which are wider here than built in: they cover the rigs of deploy/config), unknown keys are errors.
 port: sim                  # sim: rotamag/magnet/command to the plant simulator | canopen: CiA 402 spin motor
                            # over SocketCAN + robot arm (section canopen below; docs/drive.md "canopen port")
 rate_hz: 1000              # loop rate = rotamag/magnet/command rate

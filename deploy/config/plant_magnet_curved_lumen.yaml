@@ -21,7 +21,8 @@ field_sources:
     # rho = w_h . w_a = 0.707, gamma = 0.872, +p^ = [-0.872, 0, 0.490] (magnet below the floor), so p = -150 mm +p^
     # and the magnet sits at the sphere's centre - p (above it, towards -x).
     position: [-0.1307892, 0, 0.0686951]
-    orientation: [0.38268343, 0, -0.92387953, 0]   # world_R_holder: x -> [-0.71, 0, 0.71] (-135 deg about y)
+    orientation: [0.27059805, -0.27059805, -0.65328148, -0.65328148]   # world_R_holder: spin axis x -> w_a
+                                  # = [-0.71, 0, 0.71], the moment at spin angle 0 (z) -> +y
     commanded: true
 
 lumen:
@@ -37,8 +38,8 @@ devices:
   - file: devices/rolling_sphere.yaml
     initial_position: [0, 0, -4.75e-3]   # centre [m]: on the bottom of the bore (11.1 - 6.35 mm)
     initial_axis: [1, 0, 0]
-    initial_roll: 1.5707963              # body z (the dipole) to -y (a start pose: the motor drive's commands set
-                                         # the magnet's phase from the retract point on)
+    initial_roll: 1.5707963              # body z (the dipole) to -y: along the field of the magnet at spin angle 0
+                                         # (m_a = +y), so the sphere does not first roll a quarter turn backwards
 
 integration:
   step: 1.0e-3

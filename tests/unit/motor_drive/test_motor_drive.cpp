@@ -168,7 +168,10 @@ TEST(MotorConfig, ShippedFileLoadsWithTheDocumentedDefaults) {
   EXPECT_DOUBLE_EQ(c.max_spin_rate, 125.66);
   EXPECT_DOUBLE_EQ(c.max_speed, d.max_speed);
   EXPECT_EQ(c.retract_position, d.retract_position);
-  EXPECT_EQ(c.workspace_min, d.workspace_min);
+  // The shipped workspace covers the rigs of deploy/config (tank floor and lumens), wider than the built-in one.
+  EXPECT_EQ(c.workspace_min, Vec3(-0.40, -0.40, 0.05));
+  EXPECT_EQ(c.workspace_max, Vec3(0.40, 0.40, 0.40));
+  EXPECT_EQ(c.device_workspace_max, Vec3(0.30, 0.30, 0.0));
   EXPECT_EQ(c.holder_spin_axis, d.holder_spin_axis);
   EXPECT_GE(c.shutdown_ramp_time, worstCaseRetractTime(c));
 }

@@ -76,7 +76,8 @@ PlantConfig fig6a() { return loadPlantConfig(configPath("plant_magnet_lumen.yaml
 
 TEST(CapsuleInLumen, Fig6aAdvancesAlongTheLumenAtTheSeedsSpeedAndReversesWithTheSpin) {
   const PlantConfig cfg = fig6a();
-  const auto& capsule = dynamic_cast<const device::ThreadedCapsuleModel&>(PlantModel(cfg).device(0));
+  const PlantModel model(cfg);  // kept: the capsule's model lives in it
+  const auto& capsule = dynamic_cast<const device::ThreadedCapsuleModel&>(model.device(0));
   const double allowed = capsule.allowedOffset(0.5 * cfg.lumen.bore_diameter);
   const double no_slip = 7e-3 * 5.0 / (2 * kPi);
   const LumenRun fwd = spin(cfg, 5.0, 1.0, 3.0, kP6a);
@@ -161,6 +162,7 @@ TEST(SphereInLumen, RollsAtROmegaWithoutSlipOnTheBottomOfTheBore) {
   cfg.devices[0].initial_position = Vec3(0, 0, -(bore - r));
   cfg.devices[0].initial_axis = Vec3::UnitX();
   cfg.field_sources[0].magnet.spin_axis = Vec3::UnitX();  // w_a = +x: the field turns about -x, rolling along +y
+  cfg.field_sources[0].state.orientation = Quat::Identity();  // holder frame = world
   const Vec3 p(0, 0, -0.15);
   cfg.field_sources[0].state.position = cfg.devices[0].initial_position - p;
   const PlantModel model(cfg);
@@ -229,18 +231,15 @@ TEST(CurvedLumen, Fig8ConfigStartsWithTheFieldAxisPerpendicularToTheLumenAndTheS
   EXPECT_LE(max_offset, 0.5 * cfg.lumen.bore_diameter - r + 1e-6);
 }
 
-TEST(CapsuleInLumen, TheRendererDrawsTheCapsulesThreadFromItsAppearance) {
-  // Until the renderer draws the capsule's body, the plant's cameras draw its thread: the helix of appearance().
+TEST(CapsuleInLumen, TheRendererDrawsTheCapsulesBodyFromItsDescription) {
+  // The plant's cameras draw what the localization expects (camera::deviceGeometry): the capsule's outline over
+  // the thread crests, with rounded ends, end to end as in the file.
   const PlantConfig cfg = fig6a();
-  const PlantModel model(cfg);
-  const device::CameraAppearance a = model.device(0).appearance();
   const camera::DeviceGeometry g = renderGeometry(cfg.devices[0].spec);
   EXPECT_NO_THROW(g.validate());
-  EXPECT_DOUBLE_EQ(g.turns, a.turns);
-  EXPECT_DOUBLE_EQ(g.helix_radius, a.helix_radius);
-  EXPECT_DOUBLE_EQ(g.pitch, a.pitch);
-  EXPECT_DOUBLE_EQ(g.filament_radius, a.filament_radius);
-  EXPECT_EQ(g.head_radius, 0.0);
+  EXPECT_EQ(g.shape, camera::BodyShape::kCapsule);
+  EXPECT_DOUBLE_EQ(g.body_radius, 0.5 * cfg.devices[0].spec.capsule_diameter);
+  EXPECT_NEAR(g.body_length + 2 * g.body_radius, cfg.devices[0].spec.capsule_length, 1e-12);
   EXPECT_NO_THROW(loadPlantCameras(cfg));  // the plant starts with a capsule (no rig configured)
 }
 

@@ -81,6 +81,13 @@ TEST(VisionDeviceFile, EveryShippedFileGivesTheDescriptionsGeometry) {
       EXPECT_EQ(g.body_radius, d.sphere_radius);
       continue;
     }
+    if (d.type == rotamag::DeviceType::kThreadedCapsule) {  // a capsule over the thread crests, end to end
+      const DeviceGeometry g = loadDeviceGeometry(f);
+      EXPECT_EQ(g.shape, BodyShape::kCapsule);
+      EXPECT_EQ(g.body_radius, 0.5 * d.capsule_diameter);
+      EXPECT_NEAR(g.body_length + 2 * g.body_radius, d.capsule_length, 1e-12);
+      continue;
+    }
     const DeviceGeometry g = loadDeviceGeometry(f);
     EXPECT_NO_THROW(g.validate());
     EXPECT_EQ(g.turns, d.turns);
