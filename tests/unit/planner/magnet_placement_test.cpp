@@ -161,3 +161,30 @@ TEST(MagnetTrajectory, SeedRectangularDetour) {
 }
 
 }  // namespace
+
+namespace {
+
+// Where two branches score alike, the one the magnet is on is kept (no shuttling between them); with no previous
+// position the force decides; a previous position far from every candidate does not bind.
+TEST(MagnetPlacement, FixedAxisKeepsItsBranch) {
+  PlacementLimits lim;
+  lim.box_min = Vec3(-0.3, -0.3, 0.02);
+  lim.box_max = Vec3(0.3, 0.3, 0.4);
+  const Vec3 w_h(0, -1, 0);
+  const MagnetAim helpful = aimFixedAxis(Vec3::Zero(), w_h, Vec3::UnitZ(), 0.125, lim, 12.7, 0.3, Vec3(0, -1, 0));
+  const MagnetAim other = aimFixedAxis(Vec3::Zero(), w_h, Vec3::UnitZ(), 0.125, lim, 12.7, 0.3, Vec3(0, 1, 0));
+  ASSERT_TRUE(helpful.ok && other.ok);
+  ASSERT_GT((helpful.magnet_position - other.magnet_position).norm(), 0.1);
+  // On the other branch (1 mm from it after the device moved): it stays there although the force prefers the first.
+  const Vec3 prev = other.magnet_position + Vec3(0.001, 0, 0);
+  const MagnetAim kept =
+      aimFixedAxis(Vec3::Zero(), w_h, Vec3::UnitZ(), 0.125, lim, 12.7, 0.3, Vec3(0, -1, 0), &prev);
+  EXPECT_LT((kept.magnet_position - other.magnet_position).norm(), 1e-12);
+  EXPECT_LT(kept.force_score, helpful.force_score);
+  const Vec3 far(0.25, 0.25, 0.3);
+  const MagnetAim free =
+      aimFixedAxis(Vec3::Zero(), w_h, Vec3::UnitZ(), 0.125, lim, 12.7, 0.3, Vec3(0, -1, 0), &far);
+  EXPECT_LT((free.magnet_position - helpful.magnet_position).norm(), 1e-12);
+}
+
+}  // namespace

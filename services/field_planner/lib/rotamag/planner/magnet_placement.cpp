@@ -55,7 +55,7 @@ bool occludesSightline(const Vec3& magnet, const Vec3& device, const Vec3& camer
 
 MagnetAim aimFixedAxis(const Vec3& device_position, const Vec3& field_axis, const Vec3& actuator_axis,
                        double distance, const PlacementLimits& limits, double m_a, double m_d,
-                       const Vec3& preferred_direction) {
+                       const Vec3& preferred_direction, const Vec3* previous, double keep_within) {
   MagnetAim best;
   if (!(field_axis.norm() > 0) || !(actuator_axis.norm() > 0) || !(distance > 0)) {
     best.reason = "fixed axis needs a field axis, an actuator axis and a distance > 0";
@@ -81,14 +81,17 @@ MagnetAim aimFixedAxis(const Vec3& device_position, const Vec3& field_axis, cons
     }
     ++best.feasible;
     const Vec3 f = meanForceOverRevolution(p, w_a, m_a, m_d);
-    const double score = dir.isZero() ? -f.norm() : f.dot(dir);
+    const double force_score = dir.isZero() ? -f.norm() : f.dot(dir);
+    // The branch the magnet is on outranks every other (continuity); among equals the force decides.
+    const bool same_branch = previous && (magnet_pos - *previous).norm() <= keep_within;
+    const double score = force_score + (same_branch ? 1e6 : 0.0);
     if (score > best_score) {
       best_score = score;
       best.ok = true;
       best.magnet_position = magnet_pos;
       best.actuator_axis = w_a;
       best.kind = kind;
-      best.force_score = score;
+      best.force_score = force_score;
     }
   };
   for (const auto& s : sols) {

@@ -41,9 +41,12 @@ MagnetAim aimFreeAxis(const Vec3& magnet_position, const Vec3& device_position, 
 // Fixed axis (ch.4 eq 13, both senses of actuator_axis) at `distance` [m] from the device. m_a, m_d: moment
 // magnitudes [A m^2] for the force score; preferred_direction: the device's desired motion (zero: prefer the
 // weakest mean force). In the radial case (w_h = -w_a, every p ⟂ w_a works) the plane is sampled.
+// previous: the magnet position chosen at the last step (nullptr: none). A feasible candidate within keep_within
+// of it is kept (the same branch of solutions, moving continuously), so equal scores never make the magnet shuttle
+// between branches; the force score decides only at the start or when the branch becomes infeasible.
 MagnetAim aimFixedAxis(const Vec3& device_position, const Vec3& field_axis, const Vec3& actuator_axis,
                        double distance, const PlacementLimits& limits, double m_a, double m_d,
-                       const Vec3& preferred_direction);
+                       const Vec3& preferred_direction, const Vec3* previous = nullptr, double keep_within = 0.03);
 
 // Mean magnetic force [N] on a synchronous device (moment m_d along the local field, the small-lag limit) over one
 // revolution of a magnet of moment m_a spinning about w_a, device at p relative to the magnet (ch.4 eq 21).

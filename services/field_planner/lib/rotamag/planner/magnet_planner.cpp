@@ -122,6 +122,7 @@ bool MagnetPlanner::task(const MagnetTask& t, int64_t now_ns, MagnetPlannerSink&
   task_start_ns_ = now_ns;
   last_step_ns_ = now_ns;
   history_.clear();
+  has_fixed_ = false;
   sink.count("magnet_tasks");
   sink.info("magnet task accepted for " + t.device_id);
   return true;
@@ -226,7 +227,11 @@ void MagnetPlanner::step(int64_t now_ns, MagnetPlannerSink& sink) {
       const bool magnet_fresh = has_magnet_ && (now_ns - magnet_ns_) * kNs <= config_.magnet_state_timeout;
       if (task_.placement == MagnetPlacement::kFixedAxis) {
         aim = aimFixedAxis(device_, w_h, task_.actuator_axis, task_.distance, config_.limits,
-                           config_.actuator_moment, m_d_, direction);
+                           config_.actuator_moment, m_d_, direction, has_fixed_ ? &last_fixed_ : nullptr);
+        if (aim.ok) {
+          has_fixed_ = true;
+          last_fixed_ = aim.magnet_position;
+        }
       } else {
         const Vec3 target = task_.placement == MagnetPlacement::kRelative
                                 ? Vec3(device_ - task_.offset)

@@ -146,6 +146,8 @@ class MagnetPlanner {
   Vec3 magnet_ = Vec3::Zero();
   int64_t magnet_ns_ = 0;
   Vec3 last_field_axis_ = Vec3::UnitX();
+  bool has_fixed_ = false;          // fixed axis: the branch of eq 13 solutions the magnet is on
+  Vec3 last_fixed_ = Vec3::Zero();
 };
 
 }  // namespace rotamag
