@@ -46,14 +46,20 @@ std::string selfDirectory() {
 int main(int argc, char** argv) {
   const std::string source = envOr("ROTAMAG_SOURCE", ROTAMAG_BENCH_SOURCE_DIR);
   CLI::App app{"rotamag bench: run a simulated rig from a compose file (services + a job), then stop it cleanly"};
-  std::string compose_path = source + "/deploy/bench.compose.yaml";
+  std::string compose_path;  // default: the rig's
+  std::string rig = "coil";
   std::string out_dir = "bench-out";
   int domain = -1;
   double scale = 1.0;
   double viscosity_scale = 1.0;
   bool check_only = false, no_colour = false, sim_clock = false;
   std::string device_file;
-  app.add_option("--compose", compose_path, "compose file")->capture_default_str();
+  app.add_option("--compose", compose_path, "compose file (default: deploy/bench.compose.yaml, with --rig magnet deploy/bench_magnet.compose.yaml)");
+  app.add_option("--rig", rig,
+                 "coil: the Helmholtz bench (ch.2); magnet: the permanent-magnet bench (ch.4-5), plant_magnet.yaml, "
+                 "its compose file and lock-step list")
+      ->check(CLI::IsMember({"coil", "magnet"}))
+      ->capture_default_str();
   app.add_option("--out", out_dir, "output folder (ROTAMAG_OUT)")->capture_default_str();
   app.add_option("--domain", domain, "DDS domain id (default: a free-looking one in 100..199 from the PID)")->check(CLI::Range(0, 232));
   app.add_option("--duration-scale", scale, "scale of every scenario duration (ROTAMAG_SCENARIO_SCALE), e.g. 0.2 for tests")
@@ -72,6 +78,12 @@ int main(int argc, char** argv) {
   app.add_flag("--check", check_only, "validate the compose file, print the start order and exit");
   app.add_flag("--no-colour", no_colour, "no ANSI colours in the prefixed output");
   CLI11_PARSE(app, argc, argv);
+  const bool magnet_rig = rig == "magnet";
+  if (compose_path.empty()) compose_path = source + (magnet_rig ? "/deploy/bench_magnet.compose.yaml" : "/deploy/bench.compose.yaml");
+  if (magnet_rig && !device_file.empty()) {
+    std::fprintf(stderr, "rotamag-bench: --device is for the coil rig (the magnet rig's device is in plant_magnet.yaml)\n");
+    return 2;
+  }
 
   PrefixedOutput output(stdout, !no_colour && ::isatty(STDOUT_FILENO));
   auto note = [&](const std::string& text) { output.line("bench", false, text); };
@@ -114,7 +126,8 @@ int main(int argc, char** argv) {
     }
   }
   // The plant's configuration: plant.yaml, or with --viscosity-scale a modified copy in the output folder.
-  const std::string plant_source = envOr("ROTAMAG_PLANT_CONFIG", vars["ROTAMAG_CONFIG"] + "/plant.yaml");
+  const std::string plant_source =
+      envOr("ROTAMAG_PLANT_CONFIG", vars["ROTAMAG_CONFIG"] + (magnet_rig ? "/plant_magnet.yaml" : "/plant.yaml"));
   vars["ROTAMAG_PLANT_CONFIG"] = viscosity_scale == 1.0 ? plant_source : out_abs + "/plant.yaml";
   auto text = [](double v) {
     std::ostringstream s;
@@ -127,6 +140,11 @@ int main(int argc, char** argv) {
     compose = loadCompose(compose_path, vars);
   } catch (const ComposeError& e) {
     std::fprintf(stderr, "rotamag-bench: %s\n", e.what());
+    return 2;
+  }
+  // A magnet-rig compose file flown as the coil rig would give its plant plant.yaml (the coils): say so.
+  if (!magnet_rig && compose.find("motor-drive") && !compose.find("coil-drive")) {
+    std::fprintf(stderr, "rotamag-bench: %s runs the motor drive (the magnet rig): add --rig magnet\n", compose_path.c_str());
     return 2;
   }
   const std::vector<std::string> order = startOrder(compose);
@@ -203,7 +221,8 @@ int main(int argc, char** argv) {
   if (sim_clock) {
     // The plant steps only once these have joined (the optional localization joins before the planner starts).
     options.environment["ROTAMAG_CLOCK"] = "sim";
-    options.environment["ROTAMAG_LOCKSTEP_WAIT"] = envOr("ROTAMAG_LOCKSTEP_WAIT", "coil-drive,field-planner,scenario");
+    options.environment["ROTAMAG_LOCKSTEP_WAIT"] = envOr(
+        "ROTAMAG_LOCKSTEP_WAIT", magnet_rig ? "motor-drive,field-planner,scenario" : "coil-drive,field-planner,scenario");
     note("simulated clock: lock-step on the plant's model time (waiting for " +
          options.environment["ROTAMAG_LOCKSTEP_WAIT"] + ")");
   }

@@ -92,6 +92,11 @@ bool Supervisor::startAll(RunResult& result) {
     try {
       c = std::make_unique<ChildProcess>(spec, sink_);
     } catch (const SpawnError& e) {
+      if (s.optional) {  // e.g. an executable this build does not have: the run goes on without it
+        note(std::string("optional service cannot start: ") + e.what() + "; continuing without it");
+        optional_failed_.insert(s.name);
+        continue;
+      }
       result.exit_code = 1;
       result.reason = std::string("cannot start service ") + e.what();
       return false;
