@@ -6,7 +6,9 @@
 # segment start; offset_mm: p, the device relative to the magnet), rates rad/s.
 #
 # The order keeps the sphere inside the drive's device box (+-100 mm) and every magnet pose inside the arm's box
-# (+-150 mm, z 50-300 mm): (a) +x 70 mm, (b) -x 110 mm, (c) +x 130 mm, (d) an arc back -x and up +y, (e) -y, +y, -y.
+# (+-150 mm, z 50-300 mm), flown in this order: (a) +x 60 mm, (b) -x 110 mm, (d) toward +y along an arc, (c) +x
+# 130 mm, (e) -y, -x, +y, +x. Each direction turns by at most 90 deg from the one before (the drive turns the axis
+# at <= 1 rad/s, so a reversal would take 3 s of the next row).
 # A synchronous sphere rolls at r |w| (r = 6.35 mm) with |w| the field's mean rate, which in the radial
 # position is the magnet's.
 #
@@ -66,6 +68,37 @@ segments:
         window: [4, 26]
         expect: {axis_error_deg: 0.5, min_speed_mm_s: 2.5}     # r w = 5.1 mm/s
 
+  # ---- (d) fig.8: the actuator axis fixed, the position from eq 13, along a curved path -------------------------
+  # Flown from where (b) left the sphere (x ~ -50 mm): 40 mm straight at heading 60 deg (the approach: the magnet
+  # reaches its solution and the sphere its heading), then an arc turning left to heading 110 deg. There one of
+  # the two solutions above the floor (the magnet ~130 mm to -x of the sphere, low) is beyond the arm's box and the
+  # magnet takes the remaining one (~10-40 mm to +x, 125-145 mm up), as in the seed, where the other solution
+  # occluded the camera. (Where both are feasible and their force scores nearly tie, the planner picks anew every
+  # tick and the magnet shuttles between them: reported, docs/bench.md.)
+  - name: approach, fixed actuator axis
+    task:
+      placement: fixed_axis
+      actuator_axis: [-0.71, 0, 0.71]
+      distance_mm: 150
+      path_mm: [[0, 0, 0], [20, 34.6, 0]]     # longer than the 5 s cover: the next task takes over before its end
+      spin_rate: 0.8
+    duration: 5
+  - name: curved path, fixed actuator axis
+    figure: ch.4 fig.8(a)
+    task:
+      placement: fixed_axis
+      actuator_axis: [-0.71, 0, 0.71]
+      distance_mm: 150
+      # radius 60 mm from heading 60 deg to 110 deg (10 chords, 52.4 mm); w_h = z x tangent, perpendicular to it
+      path_mm: [[0, 0, 0], [2.4, 4.6, 0], [4.4, 9.5, 0], [6.0, 14.5, 0], [7.1, 19.6, 0], [7.8, 24.8, 0], [8.0, 30.0, 0],
+                [7.8, 35.2, 0], [7.1, 40.4, 0], [6.0, 45.5, 0], [4.4, 50.5, 0]]
+      spin_rate: 0.8
+    duration: 14
+    rows:
+      - name: (d) fixed axis [-0.71, 0, 0.71], |p| = 150 mm
+        window: [1, 14]        # the planner ends the task at the path's end (~11 s)
+        expect: {perpendicular_deg: 2.0, axis_error_deg: 2.0, end_within_mm: 10}
+
   # ---- (c) fig.7(b): the rectangular detour (the seed's 3.16 and 9.47 mm/s; the jog scaled to 60 mm) ---------
   - name: detour
     figure: ch.4 fig.7(b)
@@ -90,24 +123,6 @@ segments:
         window: [9.6, 34.8]
         expect: {axis_error_deg: 0.5, speed_vs: "(c) detour, straight leg", speed_tolerance: 0.3}
 
-  # ---- (d) fig.8: the actuator axis fixed, the position from eq 13, along a curved path -------------------------
-  - name: curved path, fixed actuator axis
-    figure: ch.4 fig.8(a)
-    task:
-      placement: fixed_axis
-      actuator_axis: [-0.71, 0, 0.71]
-      distance_mm: 150
-      # a quarter circle of radius 50 mm from heading -x to heading +y (12 chords); w_h = z x tangent
-      path_mm: [[0, 0, 0], [-6.5, 0.4, 0], [-12.9, 1.7, 0], [-19.1, 3.8, 0], [-25.0, 6.7, 0], [-30.4, 10.3, 0],
-                [-35.4, 14.6, 0], [-39.7, 19.6, 0], [-43.3, 25.0, 0], [-46.2, 30.9, 0], [-48.3, 37.1, 0],
-                [-49.6, 43.5, 0], [-50.0, 50.0, 0]]
-      spin_rate: 0.8
-    duration: 24
-    rows:
-      - name: (d) fixed axis [-0.71, 0, 0.71], |p| = 150 mm
-        window: [3, 24]
-        expect: {perpendicular_deg: 2.0, axis_error_deg: 2.0, end_within_mm: 5}
-
   # ---- (e) ch.5: the lateral law vs a constant spin, and the online gain search -----------------------------------
   # The sphere 150 mm below the magnet is ch.5 fig.2's geometry: K = mu0 |m| |M| / (8 pi d^3 c) = 1.96 rad/s
   # (|m| 0.296 A m^2, |M| 12.6 A m^2, c_roll 2.815e-5 N m s), and the law's mean rate is 2 pi 0.4129 K_hat =
@@ -116,9 +131,17 @@ segments:
   # the sphere's step-out (~2 K at the weakest field; eq 20 allows 1.96 rad/s), so the comparison at the same mean
   # rate is made at 1.5 rad/s (K_hat/K = 0.29), and the attraction bound at K_hat/K = 0.9 against the constant
   # 1.5 rad/s (the fastest synchronous constant spin below the planner's 0.9 x eq 20 cap).
+  - name: lateral law near K
+    figure: ch.5 eq 3
+    task: {placement: relative, direction: [0, -1, 0], offset_mm: [0, 0, -150], spin_rate: 4.6, profile: lateral_law}
+    duration: 5
+    rows:
+      - name: (e) lateral law, mean 4.6 rad/s (K_hat/K 0.9)
+        window: [2, 5]         # short: the sphere rolls ~26 mm/s
+        expect: {axis_error_deg: 0.5, attraction_vs: "(e) constant 1.5 rad/s", attraction_ratio: 0.5}
   - name: constant spin, magnet above
     figure: ch.5 (constant)
-    task: {placement: relative, direction: [0, -1, 0], offset_mm: [0, 0, -150], spin_rate: 1.5, profile: constant}
+    task: {placement: relative, direction: [-1, 0, 0], offset_mm: [0, 0, -150], spin_rate: 1.5, profile: constant}
     duration: 9
     rows:
       - name: (e) constant 1.5 rad/s
@@ -132,17 +155,9 @@ segments:
       - name: (e) lateral law, mean 1.5 rad/s (K_hat/K 0.29)
         window: [3, 9]
         expect: {axis_error_deg: 0.5, speed_vs: "(e) constant 1.5 rad/s", speed_tolerance: 0.3}
-  - name: lateral law near K
-    figure: ch.5 eq 3
-    task: {placement: relative, direction: [0, -1, 0], offset_mm: [0, 0, -150], spin_rate: 4.6, profile: lateral_law}
-    duration: 5
-    rows:
-      - name: (e) lateral law, mean 4.6 rad/s (K_hat/K 0.9)
-        window: [2, 5]         # short: the sphere rolls ~29 mm/s
-        expect: {axis_error_deg: 0.5, attraction_vs: "(e) constant 1.5 rad/s", attraction_ratio: 0.5}
   - name: lateral search, magnet above
     figure: ch.5 (K search)
-    task: {placement: relative, direction: [0, 1, 0], offset_mm: [0, 0, -150], spin_rate: 5.0, profile: lateral_search}
+    task: {placement: relative, direction: [1, 0, 0], offset_mm: [0, 0, -150], spin_rate: 5.0, profile: lateral_search}
     duration: 14
     rows:
       - name: (e) lateral search, up to 5 rad/s

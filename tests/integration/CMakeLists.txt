@@ -107,3 +107,13 @@ if(TARGET rotamag-motor-drive)
     set_tests_properties(integration_magnet_rig.${t} PROPERTIES RESOURCE_LOCK stack)
   endforeach()
 endif()
+
+# The magnet bench end to end: rotamag-bench --rig magnet --sim-clock flies deploy/scenarios/ch4.yaml.
+if(TARGET rotamag-motor-drive)
+  add_executable(integration_magnet_bench magnet_bench_test.cpp)
+  target_link_libraries(integration_magnet_bench PRIVATE rotamag_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
+  add_dependencies(integration_magnet_bench rotamag-bench rotamag-magnet-scenario rotamag-plant-sim rotamag-motor-drive
+                   rotamag-field-planner)
+  rotamag_integration_test(integration_magnet_bench MagnetBench.Ch4ScenarioEndToEnd)
+  set_tests_properties(integration_magnet_bench.MagnetBench.Ch4ScenarioEndToEnd PROPERTIES RESOURCE_LOCK stack TIMEOUT 900)
+endif()

@@ -129,7 +129,7 @@ std::vector<MagnetRowMetrics> magnetRowMetrics(const MagnetScenario& sc, const M
               const double e = axisAngleDeg(w, st->field_axis);
               err_sum += e, err_max = std::max(err_max, e), ++err_n;
             }
-            if (path.size() >= 2) {
+            if (path.size() >= 2 && st && st->active) {  // once the task ended the magnet retracts
               const double e = std::abs(90.0 - axisAngleDeg(w, pathTangentAt(path, s->position)));
               perp_sum += e, perp_max = std::max(perp_max, e), ++perp_n;
             }
