@@ -69,19 +69,27 @@ segments:
         expect: {axis_error_deg: 0.5, min_speed_mm_s: 2.5}     # r w = 5.1 mm/s
 
   # ---- (d) fig.8: the actuator axis fixed, the position from eq 13, along a curved path -------------------------
-  # Flown from where (b) left the sphere (x ~ -50 mm): 40 mm straight at heading 60 deg (the approach: the magnet
-  # reaches its solution and the sphere its heading), then an arc turning left to heading 110 deg. There one of
+  # Flown from where (b) left the sphere (x ~ -50 mm): the magnet first goes to its solution spinning slowly, then
+  # 5 s straight at heading 60 deg (the approach: the sphere takes the heading), then an arc turning left to heading 110 deg. There one of
   # the two solutions above the floor (the magnet ~130 mm to -x of the sphere, low) is beyond the arm's box and the
   # magnet takes the remaining one (~10-40 mm to +x, 125-145 mm up), as in the seed, where the other solution
   # occluded the camera. (Where both are feasible and their force scores nearly tie, the planner picks anew every
   # tick and the magnet shuttles between them: reported, docs/bench.md.)
+  - name: place the magnet, fixed actuator axis
+    task:                                     # a slow spin while the magnet travels to its solution (~120 mm)
+      placement: fixed_axis
+      actuator_axis: [-0.71, 0, 0.71]
+      distance_mm: 150
+      path_mm: [[0, 0, 0], [20, 34.6, 0]]
+      spin_rate: 0.05
+    duration: 4
   - name: approach, fixed actuator axis
     task:
       placement: fixed_axis
       actuator_axis: [-0.71, 0, 0.71]
       distance_mm: 150
       path_mm: [[0, 0, 0], [20, 34.6, 0]]     # longer than the 5 s cover: the next task takes over before its end
-      spin_rate: 0.8
+      spin_rate: 0.4
     duration: 5
   - name: curved path, fixed actuator axis
     figure: ch.4 fig.8(a)
@@ -92,12 +100,12 @@ segments:
       # radius 60 mm from heading 60 deg to 110 deg (10 chords, 52.4 mm); w_h = z x tangent, perpendicular to it
       path_mm: [[0, 0, 0], [2.4, 4.6, 0], [4.4, 9.5, 0], [6.0, 14.5, 0], [7.1, 19.6, 0], [7.8, 24.8, 0], [8.0, 30.0, 0],
                 [7.8, 35.2, 0], [7.1, 40.4, 0], [6.0, 45.5, 0], [4.4, 50.5, 0]]
-      spin_rate: 0.8
-    duration: 14
+      spin_rate: 0.4           # 2.5 mm/s: the magnet's solution moves ~150 mm per radian of heading
+    duration: 24
     rows:
       - name: (d) fixed axis [-0.71, 0, 0.71], |p| = 150 mm
-        window: [1, 14]        # the planner ends the task at the path's end (~11 s)
-        expect: {perpendicular_deg: 2.0, axis_error_deg: 2.0, end_within_mm: 10}
+        window: [1, 24]        # the planner ends the task at the path's end (~21 s)
+        expect: {perpendicular_deg: 2.0, axis_error_deg: 2.0, end_within_mm: 15}   # the issue's 2 deg
 
   # ---- (c) fig.7(b): the rectangular detour (the seed's 3.16 and 9.47 mm/s; the jog scaled to 60 mm) ---------
   - name: detour

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "rotamag/bench/magnet_metrics.h"
+#include "rotamag/bench/magnet_figure.h"
 #include "rotamag/bench/magnet_report.h"
 
 using namespace rotamag;
@@ -188,4 +189,28 @@ TEST(MagnetMetrics, BoundsBetweenRowsAndSkippedRows) {
   EXPECT_EQ(j["rows"][4]["skipped"], "device capsule1 not in the running plant");
   EXPECT_EQ(j["all_passed"], false);
   EXPECT_NEAR(j["rows"][0]["mean_speed"].get<double>(), 5e-3, 1e-9);
+}
+
+// The picture: one panel per row; the device's path drawn in its colour, a skipped row's panel without it.
+TEST(MagnetFigure, PanelsShowTheDevicePath) {
+  const MagnetScenario sc = parseMagnetScenario(
+      "segments:\n"
+      "  - {name: a, duration: 10, task: " + kRoll + ", rows: [{name: roll, window: [1, 9]}]}\n"
+      "  - {name: b, duration: 10, task: " + kRoll + ", rows: [{name: gone, window: [1, 9]}]}\n");
+  const MagnetRecording rec = rolling(5e-3, 10, -Vec3::UnitY(), [](int) { return Vec3::Zero(); });
+  const auto rows = magnetRowMetrics(sc, rec, {"", "device capsule1 not in the running plant"}, {Vec3::Zero(), Vec3::Zero()});
+  const cv::Mat img = renderMagnetFigure(sc, rec, rows, {Vec3::Zero(), Vec3::Zero()});
+  ASSERT_FALSE(img.empty());
+  auto countDevicePixels = [&](int x0, int x1) {
+    int n = 0;
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = x0; x < x1; ++x) {
+        const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+        if (std::abs(p[0] - 170) < 8 && std::abs(p[1] - 90) < 8 && std::abs(p[2] - 20) < 8) ++n;
+      }
+    return n;
+  };
+  const int panel = img.cols / 3;
+  EXPECT_GT(countDevicePixels(0, panel), 200);          // the 40 mm roll, 2 px wide
+  EXPECT_LT(countDevicePixels(panel, 2 * panel), 40);   // skipped: at most the legend's swatch... none drawn
 }

@@ -61,7 +61,8 @@ cv::Mat renderMagnetFigure(const MagnetScenario& sc, const MagnetRecording& rec,
     for (std::size_t i = 0; i < sc.segments.size(); ++i)
       if (sc.segments[i].name == m.segment) seg = i;
     const MagnetSegment& s = sc.segments[seg];
-    Axes ax(img, area, m.name, "x [mm]", "y [mm]");
+    // The panel's summary line goes under the plot box, below the x label.
+    Axes ax(img, cv::Rect(area.x, area.y, area.width, area.height - 22), m.name, "x [mm]", "y [mm]");
     if (!m.skipped.empty()) {
       ax.setLimits(-1, 1, -1, 1);
       ax.drawFrame();
@@ -87,8 +88,10 @@ cv::Mat renderMagnetFigure(const MagnetScenario& sc, const MagnetRecording& rec,
     std::vector<Series> all;
     all.push_back(path(dev, s.start, s.end(), devPos, cv::Scalar(230, 200, 170), 1, ""));
     all.push_back(path(rec.magnet, s.start, s.end(), magPos, cv::Scalar(170, 210, 250), 1, ""));
-    all.push_back(path(dev, m.from, m.to, devPos, kDevice, 3, "device (window)"));
-    all.push_back(path(rec.magnet, m.from, m.to, magPos, kMagnet, 3, "magnet (window)"));
+    // The magnet wide and under, the device narrow on top: with the magnet straight above the device (relative
+    // placement) both stay visible.
+    all.push_back(path(rec.magnet, m.from, m.to, magPos, kMagnet, 6, "magnet (window)"));
+    all.push_back(path(dev, m.from, m.to, devPos, kDevice, 2, "device (window)"));
     if (s.task.path.size() >= 2 && seg < device_starts.size()) {
       Series c;
       c.colour = kDeviceCmd;
@@ -104,21 +107,21 @@ cv::Mat renderMagnetFigure(const MagnetScenario& sc, const MagnetRecording& rec,
     ax.autoLimits(all, true, 0.12);
     ax.drawFrame();
     for (const auto& series : all) ax.plot(series);
-    for (const Series* e : {&all[2], &all[3]}) {
+    for (const Series* e : {&all[3], &all[2]}) {
       if (e->x.empty()) continue;
       cv::circle(img, ax.toPixel(e->x.front(), e->y.front()), 5, kStart, cv::FILLED, cv::LINE_AA);
       cv::circle(img, ax.toPixel(e->x.back(), e->y.back()), 5, kEnd, cv::FILLED, cv::LINE_AA);
     }
-    if (!all[3].x.empty())
-      ax.text(all[3].x.front(), all[3].y.front(), "z " + f("%.0f", m.magnet_start.z() * 1e3) + " mm", kMagnet);
-    if (!all[3].x.empty())
-      ax.text(all[3].x.back(), all[3].y.back(), "z " + f("%.0f", m.magnet_end.z() * 1e3) + " mm", kMagnet);
-    ax.legend({all[2], all[3]});
+    if (!all[2].x.empty()) {
+      ax.text(all[2].x.front(), all[2].y.front(), "z " + f("%.0f", m.magnet_start.z() * 1e3) + " mm", kMagnet);
+      ax.text(all[2].x.back(), all[2].y.back(), "z " + f("%.0f", m.magnet_end.z() * 1e3) + " mm", kMagnet);
+    }
+    ax.legend({all[3], all[2]});
     std::string line = f("%.2f mm/s", m.mean_speed * 1e3);
     if (m.axis_error_max_deg) line += ", axis err max " + f("%.3f deg", *m.axis_error_max_deg);
     if (m.perpendicular_max_deg) line += ", perp max " + f("%.2f deg", *m.perpendicular_max_deg);
     line += ", F toward " + f("%.3f mN", m.force_toward * 1e3);
-    cv::putText(img, line, cv::Point(area.x + 70, area.y + ph - 8), cv::FONT_HERSHEY_SIMPLEX, 0.42,
+    cv::putText(img, line, cv::Point(area.x + 70, area.y + ph - 6), cv::FONT_HERSHEY_SIMPLEX, 0.42,
                 m.pass && !*m.pass ? kEnd : kInk, 1, cv::LINE_AA);
   }
   return img;
