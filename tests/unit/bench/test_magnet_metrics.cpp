@@ -214,3 +214,17 @@ TEST(MagnetFigure, PanelsShowTheDevicePath) {
   EXPECT_GT(countDevicePixels(0, panel), 200);          // the 40 mm roll, 2 px wide
   EXPECT_LT(countDevicePixels(panel, 2 * panel), 40);   // skipped: at most the legend's swatch... none drawn
 }
+
+// A '|' in a row's name (e.g. "|p| = 150 mm") is escaped, so the Markdown row keeps its 11 cells.
+TEST(MagnetReport, PipesInCellsAreEscaped) {
+  MagnetRowMetrics m;
+  m.name = "(d) |p| = 150 mm";
+  m.skipped = "no plant";
+  const std::string t = formatMagnetTable({m});
+  EXPECT_NE(t.find("(d) \\|p\\| = 150 mm"), std::string::npos) << t;
+  const std::string last = t.substr(t.rfind("\n", t.size() - 2) + 1);
+  int cells = 0;
+  for (std::size_t i = 0; i < last.size(); ++i)
+    if (last[i] == '|' && (i == 0 || last[i - 1] != '\\')) ++cells;
+  EXPECT_EQ(cells, 12) << last;  // 11 cells between 12 unescaped bars
+}

@@ -2,8 +2,11 @@
 // reports, and bad input is rejected naming the key, changing nothing.
 #include <gtest/gtest.h>
 
+#include <map>
 #include <string>
+#include <vector>
 
+#include "rotamag/bench/compose.h"
 #include "rotamag/bench/magnet_scenario.h"
 
 using namespace rotamag;
@@ -129,4 +132,23 @@ TEST(MagnetScenario, SegmentAtFollowsTheTimeline) {
   EXPECT_EQ(sc.segmentAt(3.0), 1);
   EXPECT_EQ(sc.segmentAt(99), 1);
   EXPECT_DOUBLE_EQ(sc.duration(), 5.0);
+}
+
+// deploy/bench_magnet.compose.yaml: the magnet rig's topology, the localization optional, the job last.
+TEST(MagnetScenario, ShippedMagnetComposeFileIsValid) {
+  const std::map<std::string, std::string> vars = {{"ROTAMAG_BIN", "/opt/bin"}, {"ROTAMAG_OUT", "/out"},
+                                                   {"ROTAMAG_DOMAIN_ID", "7"}, {"ROTAMAG_CONFIG", "/cfg"},
+                                                   {"ROTAMAG_SOURCE", "/src"},
+                                                   {"ROTAMAG_PLANT_CONFIG", "/cfg/plant_magnet.yaml"}};
+  const auto c = loadCompose(std::string(ROTAMAG_BENCH_SOURCE_DIR) + "/deploy/bench_magnet.compose.yaml", vars);
+  EXPECT_EQ(startOrder(c), (std::vector<std::string>{"plant", "motor-drive", "localization", "field-planner", "scenario"}));
+  EXPECT_EQ(c.find("plant")->command[2], "/cfg/plant_magnet.yaml");
+  EXPECT_EQ(c.find("field-planner")->command[2], "/cfg/planner_magnet.yaml");
+  EXPECT_EQ(c.find("localization")->command[2], "/cfg/localization_magnet.yaml");
+  EXPECT_TRUE(c.find("localization")->optional);
+  const auto& job = *c.find("scenario");
+  EXPECT_TRUE(job.job);
+  EXPECT_EQ(job.command[0], "/opt/bin/rotamag-magnet-scenario");
+  EXPECT_EQ(job.command[2], "/src/deploy/scenarios/ch4.yaml");
+  EXPECT_EQ(job.command[4], "/cfg/plant_magnet.yaml");
 }

@@ -21,6 +21,16 @@ std::string pair(const std::optional<double>& a, const std::optional<double>& b,
   return f(fmt, *a) + " / " + f(fmt, *b);
 }
 
+// A cell's text: '|' (e.g. in "|p| = 150 mm") would end the Markdown cell.
+std::string cell(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
 nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
 nlohmann::json vec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
@@ -32,9 +42,9 @@ std::string formatMagnetTable(const std::vector<MagnetRowMetrics>& rows) {
        "axis error mean / max [°] | ⟂ path mean / max [°] | spin cmd / actual [rad/s] | F along / toward magnet [mN] | check |\n";
   s << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& m : rows) {
-    s << "| " << m.name << " | " << (m.figure.empty() ? "—" : m.figure) << " | ";
+    s << "| " << cell(m.name) << " | " << (m.figure.empty() ? "—" : cell(m.figure)) << " | ";
     if (!m.skipped.empty()) {
-      s << "— | skipped: " << m.skipped << " | | | | | | | skipped |\n";
+      s << "— | skipped: " << cell(m.skipped) << " | | | | | | | skipped |\n";
       continue;
     }
     s << f("%.1f", m.from) << "–" << f("%.1f", m.to) << " | " << mm(m.device_start) << " → " << mm(m.device_end) << " | "
@@ -44,7 +54,7 @@ std::string formatMagnetTable(const std::vector<MagnetRowMetrics>& rows) {
       << pair(m.perpendicular_mean_deg, m.perpendicular_max_deg, "%.2f") << " | " << f("%.2f", m.spin_rate_commanded)
       << " / " << f("%.2f", m.spin_rate_mean) << (m.step_outs ? " (" + std::to_string(m.step_outs) + " step-outs)" : "")
       << " | " << f("%+.3f", m.force_along * 1e3) << " / " << f("%+.3f", m.force_toward * 1e3) << " | "
-      << (!m.pass ? "—" : *m.pass ? "pass" : "FAIL: " + m.failure) << " |\n";
+      << (!m.pass ? "—" : *m.pass ? "pass" : "FAIL: " + cell(m.failure)) << " |\n";
   }
   return s.str();
 }
