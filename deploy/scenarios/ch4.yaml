@@ -70,17 +70,19 @@ segments:
 
   # ---- (d) fig.8: the actuator axis fixed, the position from eq 13, along a curved path -------------------------
   # Flown from where (b) left the sphere (x ~ -50 mm): the magnet first goes to its solution spinning slowly, then
-  # 5 s straight at heading 60 deg (the approach: the sphere takes the heading), then an arc turning left to heading 110 deg. There one of
-  # the two solutions above the floor (the magnet ~130 mm to -x of the sphere, low) is beyond the arm's box and the
-  # magnet takes the remaining one (~10-40 mm to +x, 125-145 mm up), as in the seed, where the other solution
-  # occluded the camera. (Where both are feasible and their force scores nearly tie, the planner picks anew every
-  # tick and the magnet shuttles between them: reported, docs/bench.md.)
+  # 4 s straight at heading 110 deg (the approach: the sphere takes the heading), then an arc turning left to
+  # heading 145 deg. Of the two eq 13 solutions above the floor the planner takes the one with the larger mean
+  # force along the motion (magnet_placement.h); over headings 110-145 deg that is always the same one (the magnet
+  # ~30 mm to +x and ~60 mm to +y of the sphere, 135 mm up, turning to -10, +100, 115 mm), with a margin of ~50 %
+  # over the other (~130 mm to -x, low), which with the +-0.15 m arm box of this plant is also out of reach. Near
+  # headings of 0, 90, 180 and 270 deg the two scores tie and the planner, which picks anew every tick, shuttles
+  # the magnet between them (reported; docs/bench.md), so the arc keeps away from them.
   - name: place the magnet, fixed actuator axis
     task:                                     # a slow spin while the magnet travels to its solution (~120 mm)
       placement: fixed_axis
       actuator_axis: [-0.71, 0, 0.71]
       distance_mm: 150
-      path_mm: [[0, 0, 0], [20, 34.6, 0]]
+      path_mm: [[0, 0, 0], [-13.7, 37.6, 0]]
       spin_rate: 0.05
     duration: 4
   - name: approach, fixed actuator axis
@@ -88,23 +90,23 @@ segments:
       placement: fixed_axis
       actuator_axis: [-0.71, 0, 0.71]
       distance_mm: 150
-      path_mm: [[0, 0, 0], [20, 34.6, 0]]     # longer than the 5 s cover: the next task takes over before its end
+      path_mm: [[0, 0, 0], [-13.7, 37.6, 0]]  # 40 mm, longer than the 4 s cover: the next task takes over first
       spin_rate: 0.4
-    duration: 5
+    duration: 4
   - name: curved path, fixed actuator axis
     figure: ch.4 fig.8(a)
     task:
       placement: fixed_axis
       actuator_axis: [-0.71, 0, 0.71]
       distance_mm: 150
-      # radius 60 mm from heading 60 deg to 110 deg (10 chords, 52.4 mm); w_h = z x tangent, perpendicular to it
-      path_mm: [[0, 0, 0], [2.4, 4.6, 0], [4.4, 9.5, 0], [6.0, 14.5, 0], [7.1, 19.6, 0], [7.8, 24.8, 0], [8.0, 30.0, 0],
-                [7.8, 35.2, 0], [7.1, 40.4, 0], [6.0, 45.5, 0], [4.4, 50.5, 0]]
+      # radius 50 mm from heading 110 deg to 145 deg (7 chords, 30.5 mm); w_h = z x tangent, perpendicular to it
+      path_mm: [[0, 0, 0], [-1.7, 4.0, 0], [-3.7, 7.9, 0], [-6.0, 11.6, 0], [-8.7, 15.0, 0], [-11.6, 18.3, 0],
+                [-14.8, 21.2, 0], [-18.3, 23.9, 0]]
       spin_rate: 0.4           # 2.5 mm/s: the magnet's solution moves ~150 mm per radian of heading
-    duration: 24
+    duration: 16
     rows:
       - name: (d) fixed axis [-0.71, 0, 0.71], |p| = 150 mm
-        window: [1, 24]        # the planner ends the task at the path's end (~21 s)
+        window: [1, 16]        # the planner ends the task at the path's end (~12 s)
         expect: {perpendicular_deg: 2.0, axis_error_deg: 2.0, end_within_mm: 15}   # the issue's 2 deg
 
   # ---- (c) fig.7(b): the rectangular detour (the seed's 3.16 and 9.47 mm/s; the jog scaled to 60 mm) ---------

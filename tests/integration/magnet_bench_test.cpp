@@ -94,7 +94,7 @@ TEST(MagnetBench, Ch4ScenarioEndToEnd) {
   ASSERT_TRUE(fixed);
   EXPECT_LT(num(fixed, "axis_error_mean_deg"), 2.0);
   EXPECT_LT(num(fixed, "perpendicular_mean_deg"), 10.0);
-  EXPECT_GT(num(fixed, "device_travel"), 0.04);  // the arc is 52 mm
+  EXPECT_GT(num(fixed, "device_travel"), 0.025);  // the arc is 30.5 mm
 
   // (e) ch.5: the law at K_hat/K = 0.9 attracts at most half as much as the synchronous constant spin; at the same
   // mean rate as the constant spin (K_hat/K = 0.29) it rolls at the constant spin's speed within 30 %.
