@@ -25,7 +25,9 @@ services:
     optional: true
 
   field-planner:
-    command: ["${ROTAMAG_BIN}/rotamag-field-planner", "--config", "${ROTAMAG_CONFIG}/planner_magnet.yaml"]
+    # ROTAMAG_MAGNET_PLANNER: another planner file of ${ROTAMAG_CONFIG} for another plant's device (e.g. the capsule's)
+    command: ["${ROTAMAG_BIN}/rotamag-field-planner", "--config",
+              "${ROTAMAG_CONFIG}/${ROTAMAG_MAGNET_PLANNER:-planner_magnet.yaml}"]
     depends_on: [motor-drive, localization]
     ready: { topic_health: true, timeout: 30 }
 

@@ -26,7 +26,7 @@ segments:
     figure: ch.4 fig.6(a)
     device: capsule1
     requires: {device: capsule1, plant_key: lumen}
-    task: {placement: relative, direction: [1, 0, 0], offset_mm: [0, 0, -125], spin_rate: 5}
+    task: {placement: relative, direction: [0, -1, 0], offset_mm: [0, 0, -125], spin_rate: 5}   # along the lumen
     duration: 20
     rows:
       - name: (f) capsule, p = [0, 0, -125] mm, 5 rad/s

@@ -23,9 +23,9 @@ MagnetScenarioNode::MagnetScenarioNode(const std::string& device_id, const Vec3&
   pose_ = node_->makeWriter<msg::DevicePosePubSubType>(dds::topic::kDevicePose, "stream");
   pose_reader_ = node_->makeReader<msg::DevicePosePubSubType>(
       dds::topic::kDevicePose, "stream", [this](const msg::DevicePose& m, const Info&) {
-        if (m.device_id() != device_id_) return;
         // Our own relayed samples come back to us too: only another writer's count as the localization's.
         if (m.track_id() != kRelayTrackId) foreign_pose_ = true;
+        if (m.device_id() != device_id_) return;
         if (!recording_) return;
         const double t = timeOf(m.header().stamp_ns());
         std::lock_guard<std::mutex> lock(mutex_);
@@ -34,11 +34,11 @@ MagnetScenarioNode::MagnetScenarioNode(const std::string& device_id, const Vec3&
   truth_ = node_->makeReader<msg::DeviceStatePubSubType>(
       dds::topic::kGroundTruth, "stream", [this](const msg::DeviceState& m, const Info&) {
         const std::string id = m.device_id().to_string();
-        if (relay_ && id == device_id_) {
+        if (relay_) {  // every device the plant runs (a row may fly another than the scenario's)
           msg::DevicePose p;
           p.header().stamp_ns(m.header().stamp_ns());
           p.frame_stamp_ns(m.header().stamp_ns());
-          p.device_id(device_id_);
+          p.device_id(m.device_id());
           p.position(m.position());
           p.track_id(kRelayTrackId);
           p.confidence(1.0);

@@ -28,10 +28,10 @@ class MagnetScenarioNode {
   // Waits (bounded) for the planner to read tasks and publish status, the plant to publish ground truth and
   // magnet state, the motor drive to publish its status. Returns "" or what did not match.
   std::string waitForPeers(std::chrono::milliseconds timeout);
-  // From now on every ground-truth sample of the device is also published as its pose (confidence 1).
+  // From now on every ground-truth sample (of every device) is also published as its pose (confidence 1).
   void startRelay() { relay_ = true; }
   bool relaying() const { return relay_; }
-  // A pose of the device from someone else than this node (the localization), within the last `max_age` s.
+  // A pose (of any device) from someone else than this node: a localization is running.
   bool foreignPoseSeen() const { return foreign_pose_; }
 
   void startRecording(int64_t start_ns);
