@@ -15,11 +15,14 @@ services:
     depends_on: [plant]
     ready: { topic_health: true, timeout: 30 }
 
-  # Camera frames of the magnet rig -> rotamag/device/pose, once the rig's localization is configured
-  # (localization_magnet.yaml). Optional: without it (the file missing, the service exits) the scenario relays
-  # the plant's ground truth as the device pose and says so in the table.
+  # Camera frames of the magnet rig -> rotamag/device/pose. Off by default: the rig's cameras
+  # (cameras_magnet.yaml) frame a 60 x 60 mm floor, and the ch.4 rows roll the sphere 100-300 mm. With
+  # ROTAMAG_MAGNET_LOCALIZATION=localization_magnet.yaml the localization runs (rows that leave the view lose
+  # their poses and stop); without it (the file missing, the service exits) the scenario relays the plant's
+  # ground truth as the device pose and says so in the table.
   localization:
-    command: ["${ROTAMAG_BIN}/rotamag-localization", "--config", "${ROTAMAG_CONFIG}/localization_magnet.yaml"]
+    command: ["${ROTAMAG_BIN}/rotamag-localization", "--config",
+              "${ROTAMAG_CONFIG}/${ROTAMAG_MAGNET_LOCALIZATION:-none}"]
     depends_on: [plant]
     ready: { topic_health: true, timeout: 30 }
     optional: true
@@ -35,7 +38,7 @@ services:
     command: ["${ROTAMAG_BIN}/rotamag-magnet-scenario",
               "--scenario", "${ROTAMAG_SOURCE}/deploy/scenarios/ch4.yaml",
               "--plant", "${ROTAMAG_PLANT_CONFIG}",
-              "--localization-config", "${ROTAMAG_CONFIG}/localization_magnet.yaml",
+              "--localization-config", "${ROTAMAG_CONFIG}/${ROTAMAG_MAGNET_LOCALIZATION:-none}",
               "--out", "${ROTAMAG_OUT}"]
     depends_on: [field-planner]
     job: true

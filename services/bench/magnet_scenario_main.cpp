@@ -107,8 +107,8 @@ int main(int argc, char** argv) {
     info.poses = fs::exists(localization_path)
                      ? "ground truth relayed as the pose: " + localization_path + " exists but no pose came within " +
                            std::to_string(static_cast<int>(sc.pose_timeout)) + " s"
-                     : "ground truth relayed as the pose (no " + fs::path(localization_path).filename().string() +
-                           ": the magnet rig's localization is not configured)";
+                     : "ground truth relayed as the pose (localization off: ROTAMAG_MAGNET_LOCALIZATION="
+                       "localization_magnet.yaml runs it; the rig's cameras frame a 60 x 60 mm floor)";
   }
   spdlog::info("magnet-scenario: device poses: {}", info.poses);
   wait(clk, 1.0);  // ground truth of every device the plant runs, and the relay's first poses
