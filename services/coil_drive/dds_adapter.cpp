@@ -7,8 +7,10 @@
 
 namespace rotamag::drive {
 
-SimCoilPort::SimCoilPort(dds::Writer<msg::CoilCommand>& writer) : writer_(writer) {
+SimCoilPort::SimCoilPort(dds::Writer<msg::CoilCommand>& writer, double safe_ramp_time)
+    : writer_(writer), safe_ramp_time_(safe_ramp_time) {
   sample_.header().frame_id("coils");
+  sample_.schedule().reserve(kMaxScheduleSamples);  // the loop does not allocate
 }
 
 void SimCoilPort::writeCurrents(const Vec3& currents, const Vec3& rates, bool enabled) {
@@ -23,7 +25,25 @@ void SimCoilPort::writeCurrents(const Vec3& currents, const Vec3& rates, bool en
   writer_.write(sample_);
 }
 
-void SimCoilPort::zero() { writeCurrents(Vec3::Zero(), Vec3::Zero(), false); }
+void SimCoilPort::zero() {
+  sample_.schedule().clear();
+  sample_.schedule_period(0);
+  writeCurrents(Vec3::Zero(), Vec3::Zero(), false);
+}
+
+void SimCoilPort::writeSchedule(const OutputSchedule& s, bool enabled) {
+  auto& out = sample_.schedule();
+  out.resize(static_cast<std::size_t>(s.count));  // within the reserved capacity
+  for (int j = 0; j < s.count; ++j)
+    for (int c = 0; c < 3; ++c) {
+      out[j].current()[c] = s.samples[j].value[c];
+      out[j].current_rate()[c] = s.samples[j].rate[c];
+    }
+  sample_.schedule_period(s.period);
+  sample_.safe_ramp_time(safe_ramp_time_);
+  const OutputFrame& f = s.samples[0];
+  writeCurrents(Vec3(f.value[0], f.value[1], f.value[2]), Vec3(f.rate[0], f.rate[1], f.rate[2]), enabled);
+}
 
 FieldSetpoint fromMsg(const msg::RotatingFieldSetpoint& m) {
   FieldSetpoint sp;

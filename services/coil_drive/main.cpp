@@ -36,7 +36,9 @@ const std::string kMeasuredStateCounter = "measured_coil_state";
 
 std::unique_ptr<CoilPort> makePort(const DriveConfig& cfg, const CoilConfig& coils,
                                    rdds::Writer<msg::CoilCommand>* command_writer) {
-  if (cfg.port == "sim") return std::make_unique<SimCoilPort>(*command_writer);
+  // The sim port streams when a horizon is configured (the simulated amplifiers play the schedule).
+  if (cfg.port == "sim")
+    return std::make_unique<SimCoilPort>(*command_writer, cfg.stream_horizon > 0 ? cfg.safe_ramp_time : 0.0);
 #ifdef ROTAMAG_HAVE_COMEDI
   if (cfg.port == "comedi") return std::make_unique<ComediCoilPort>(cfg.comedi, coils.channelLimits());
 #else
@@ -128,6 +130,9 @@ int run(int argc, char** argv) {
     }
   }
 
+  if (drive.core().streaming())
+    spdlog::info("[coil_drive] streamed output: {} s of samples per command, then {} s ramp to 0 A",
+                 cfg.stream_horizon, cfg.safe_ramp_time);
   spdlog::info("[coil_drive] port {}, {} Hz, watchdog {} s, max {} T at {} rad/s, mode {}, {} clock", port->name(),
                cfg.rate_hz, cfg.watchdog_timeout, cfg.max_field, cfg.max_omega, modeName(drive.mode()),
                clock.simulated() ? "simulated (lock-step)" : "wall");
@@ -212,6 +217,13 @@ int run(int argc, char** argv) {
           if (drive.mode() == DriveMode::kRunning || drive.mode() == DriveMode::kIdle ||
               drive.mode() == DriveMode::kDisabled)
             node.setState(rdds::HealthState::kOk);
+          break;
+        case DriveEvent::Kind::kStreamExpired:
+          // The drive was not scheduled for longer than the horizon: the amplifiers went to 0 A (they flag it on
+          // rotamag/coil/state as it happens); reported here once the drive runs again.
+          node.count("stream_expired");
+          node.reportError(e.message);
+          spdlog::warn("[coil_drive] {}", e.message);
           break;
         case DriveEvent::Kind::kMeasurement:
           node.count("measure_errors");

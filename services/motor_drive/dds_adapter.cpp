@@ -16,12 +16,44 @@ void quatToMsg(const Quat& q, msg::Quaternion& out) {
 
 }  // namespace
 
-SimMotorPort::SimMotorPort(dds::Writer<msg::MagnetCommand>& writer, const Vec3& retract_position)
-    : MotorPort(retract_position), writer_(writer) {
+SimMotorPort::SimMotorPort(dds::Writer<msg::MagnetCommand>& writer, const Vec3& retract_position, double safe_speed)
+    : MotorPort(retract_position), writer_(writer), safe_speed_(safe_speed) {
   sample_.header().frame_id("world");
+  dds::toMsg(retract_position, sample_.safe_position());
+  sample_.safe_speed(safe_speed);
+  sample_.schedule().reserve(drive::kMaxScheduleSamples);  // the loop does not allocate
+}
+
+void SimMotorPort::writeSchedule(const drive::OutputSchedule& s, bool enabled) {
+  auto& out = sample_.schedule();
+  out.resize(static_cast<std::size_t>(s.count));  // within the reserved capacity
+  for (int j = 0; j < s.count; ++j) {
+    const drive::OutputFrame& f = s.samples[j];
+    msg::MagnetSample& m = out[j];
+    dds::toMsg(Vec3(f.value[kOutPosition], f.value[kOutPosition + 1], f.value[kOutPosition + 2]), m.position());
+    dds::toMsg(Vec3(f.rate[kOutPosition], f.rate[kOutPosition + 1], f.rate[kOutPosition + 2]), m.velocity());
+    m.orientation().w(f.value[kOutOrientation]);
+    m.orientation().x(f.value[kOutOrientation + 1]);
+    m.orientation().y(f.value[kOutOrientation + 2]);
+    m.orientation().z(f.value[kOutOrientation + 3]);
+    m.orientation_rate().w(f.rate[kOutOrientation]);
+    m.orientation_rate().x(f.rate[kOutOrientation + 1]);
+    m.orientation_rate().y(f.rate[kOutOrientation + 2]);
+    m.orientation_rate().z(f.rate[kOutOrientation + 3]);
+    m.spin_angle(f.value[kOutSpin]);
+    m.spin_rate(f.rate[kOutSpin]);
+  }
+  sample_.schedule_period(s.period);
+  with_schedule_ = true;
+  write(s.samples[0], enabled);  // MotorPort keeps it as the last command (zero() starts from it)
 }
 
 void SimMotorPort::writeCommand(const MagnetCommandData& cmd) {
+  if (!with_schedule_ || !cmd.enabled) {
+    sample_.schedule().clear();
+    sample_.schedule_period(0);
+  }
+  with_schedule_ = false;
   sample_.header().stamp_ns(dds::nowNs());
   dds::toMsg(cmd.position, sample_.position());
   quatToMsg(cmd.orientation, sample_.orientation());

@@ -82,7 +82,9 @@ int run(int argc, char** argv) {
     port = std::make_unique<CanopenMotorPort>(cfg.canopen, *can, *arm, cfg.retract_position,
                                               [&clock] { return clock.get().now(); });
   } else {
-    port = std::make_unique<SimMotorPort>(*command_writer, cfg.retract_position);
+    // Streams when a horizon is configured: the plant's arm and motor play the schedule through a stall.
+    port = std::make_unique<SimMotorPort>(*command_writer, cfg.retract_position,
+                                          cfg.stream_horizon > 0 ? cfg.max_speed : 0.0);
   }
   MotorDrive drive(cfg, *port);
 
@@ -194,6 +196,12 @@ int run(int argc, char** argv) {
           if (drive.mode() == DriveMode::kRunning || drive.mode() == DriveMode::kIdle ||
               drive.mode() == DriveMode::kDisabled)
             node.setState(rdds::HealthState::kOk);
+          break;
+        case DriveEvent::Kind::kStreamExpired:
+          // Stalled beyond the horizon: the magnet went on spinning towards the retract point; reported on resume.
+          node.count("stream_expired");
+          node.reportError(e.message);
+          spdlog::warn("[motor_drive] {}", e.message);
           break;
         case DriveEvent::Kind::kMeasurement:
           node.count("measure_errors");

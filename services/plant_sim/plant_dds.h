@@ -52,10 +52,12 @@ class PlantDdsService {
   int runLockstep(const PlantRunOptions& options);
 
   // Why a command is rejected ("" = valid): non-finite values, |current| above the channel's peak current,
-  // |rate| above ten times what the amplifier could slew into its coil (10 V_supply / L).
+  // |rate| above ten times what the amplifier could slew into its coil (10 V_supply / L); for a streamed command
+  // the same for every schedule sample, a schedule period in (0, 0.1] s, a safe ramp time in (0, 1] s.
   static std::string validateCommand(const PlantModel& model, const msg::CoilCommand& command);
   // Why a magnet command is rejected ("" = valid): non-finite values, an orientation that is not a unit quaternion
-  // (| |q| - 1 | > 1e-3). Motion limits are the actuator-motor drive's.
+  // (| |q| - 1 | > 1e-3), for a streamed command the same for every schedule sample, a schedule period in
+  // (0, 0.1] s and a safe speed > 0. Motion limits are the actuator-motor drive's.
   static std::string validateMagnetCommand(const msg::MagnetCommand& command);
 
  private:
@@ -63,7 +65,10 @@ class PlantDdsService {
     Vec3 current = Vec3::Zero();
     Vec3 rate = Vec3::Zero();
     bool enabled = false;
+    std::shared_ptr<const drive::OutputSchedule> schedule;  // streamed command (null: plain)
+    double safe_ramp_time = 0;
   };
+  void applyCommand(const PendingCommand& p);
 
   struct PendingMagnet {
     Vec3 position = Vec3::Zero();
@@ -71,6 +76,9 @@ class PlantDdsService {
     double spin_angle = 0.0;
     double spin_rate = 0.0;
     bool enabled = false;
+    std::shared_ptr<const drive::OutputSchedule> schedule;  // streamed command (null: plain)
+    Vec3 safe_position = Vec3::Zero();
+    double safe_speed = 0.0;
   };
 
   void onCommand(const msg::CoilCommand& command);  // DDS thread

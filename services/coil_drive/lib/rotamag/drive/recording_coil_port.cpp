@@ -27,6 +27,13 @@ void RecordingCoilPort::writeCurrents(const Vec3& currents, const Vec3& rates, b
   ++writes_;
 }
 
+void RecordingCoilPort::writeSchedule(const OutputSchedule& s, bool enabled) {
+  const OutputFrame& f = s.samples[0];
+  writeCurrents(Vec3(f.value[0], f.value[1], f.value[2]), Vec3(f.rate[0], f.rate[1], f.rate[2]), enabled);
+  schedule_ = s;
+  ++schedules_;
+}
+
 void RecordingCoilPort::zero() {
   record({Vec3::Zero(), Vec3::Zero(), false, true});
   ++zeros_;

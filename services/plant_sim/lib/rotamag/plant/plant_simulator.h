@@ -37,6 +37,10 @@ class PlantSimulator {
 
   // New coil command, applying from the current model time. A jump of the reference restarts CVODE.
   void setCommand(const Vec3& current, const Vec3& current_rate, bool enabled);
+  // New streamed command (docs/drive.md "Streamed output"): `s` (its start is ignored) plays from the current model
+  // time, sample j at time() + j s.period; past its end each channel ramps to 0 A over safe_ramp_time (> 0).
+  void setCommandSchedule(const drive::OutputSchedule& s, double safe_ramp_time, bool enabled);
+  bool playingSchedule() const { return inputs_.schedule.active; }
 
   // New magnet command (only with a commanded rotating_dipole; otherwise ignored), applying from the current model
   // time: pose held, spin angle advancing at spin_rate (MagnetInput). enabled = false holds the magnet where it is
@@ -44,6 +48,10 @@ class PlantSimulator {
   // command) restarts CVODE.
   void setMagnetCommand(const Vec3& position, const Quat& orientation, double spin_angle, double spin_rate,
                         bool enabled);
+  // New streamed magnet command (docs/drive.md "Streamed output"): `s` (its start is ignored; outputs as in
+  // MagnetInput::schedule) plays from the current model time; past its end the magnet moves to safe_position at
+  // <= safe_speed per axis, orientation held, spinning on at the last rate. enabled = false as setMagnetCommand.
+  void setMagnetSchedule(const drive::OutputSchedule& s, const Vec3& safe_position, double safe_speed, bool enabled);
   bool hasCommandedMagnet() const { return model_.commandedMagnet() != nullptr; }
   // The commanded magnet at time(): pose, spin angle and rate, staleness (configured pose before any command).
   MagnetSnapshot magnet() const { return magnetAt(inputs_.magnet, t_); }
@@ -78,6 +86,7 @@ class PlantSimulator {
 
   void reinit();
   void evaluateOutputs();
+  void applyMagnetInput(const MagnetSnapshot& before, MagnetInput next);  // restarts CVODE on a jump
 
   const PlantModel& model_;
   PlantInputs inputs_;
