@@ -23,7 +23,9 @@ namespace rotamag::drive {
 // output"): each command carries the drive's next samples, which the simulated amplifiers play on their own.
 class SimCoilPort : public CoilPort {
  public:
-  explicit SimCoilPort(dds::Writer<msg::CoilCommand>& writer, double safe_ramp_time = 0);
+  // `monotonic_ticks`: the drive's tick times are CLOCK_MONOTONIC seconds (the wall clock), so a schedule's stamp is
+  // moved back from the write to its tick instant (its samples[0]); false on the simulated clock (stamps are exact).
+  explicit SimCoilPort(dds::Writer<msg::CoilCommand>& writer, double safe_ramp_time = 0, bool monotonic_ticks = false);
   void writeCurrents(const Vec3& currents, const Vec3& rates, bool enabled) override;
   void zero() override;
   bool acceptsSchedule() const override { return safe_ramp_time_ > 0; }
@@ -37,6 +39,8 @@ class SimCoilPort : public CoilPort {
   msg::CoilCommand sample_;
   int64_t source_frame_stamp_ns_ = 0;
   double safe_ramp_time_ = 0;
+  bool monotonic_ticks_ = false;
+  int64_t stamp_override_ns_ = 0;  // != 0: the stamp of the command being written (a schedule's tick instant)
 };
 
 FieldSetpoint fromMsg(const msg::RotatingFieldSetpoint& m);

@@ -35,10 +35,11 @@ constexpr double kStatsLogPeriod = 10.0;     // [s]
 const std::string kMeasuredStateCounter = "measured_coil_state";
 
 std::unique_ptr<CoilPort> makePort(const DriveConfig& cfg, const CoilConfig& coils,
-                                   rdds::Writer<msg::CoilCommand>* command_writer) {
+                                   rdds::Writer<msg::CoilCommand>* command_writer, bool wall_clock) {
   // The sim port streams when a horizon is configured (the simulated amplifiers play the schedule).
   if (cfg.port == "sim")
-    return std::make_unique<SimCoilPort>(*command_writer, cfg.stream_horizon > 0 ? cfg.safe_ramp_time : 0.0);
+    return std::make_unique<SimCoilPort>(*command_writer, cfg.stream_horizon > 0 ? cfg.safe_ramp_time : 0.0,
+                                         wall_clock);
 #ifdef ROTAMAG_HAVE_COMEDI
   if (cfg.port == "comedi") return std::make_unique<ComediCoilPort>(cfg.comedi, coils.channelLimits());
 #else
@@ -85,7 +86,7 @@ int run(int argc, char** argv) {
 
   std::unique_ptr<CoilPort> port;
   try {
-    port = makePort(cfg, coils, command_writer.get());
+    port = makePort(cfg, coils, command_writer.get(), !clock.simulated());
   } catch (const std::exception& e) {
     node.reportError(std::string("cannot open port: ") + e.what());
     node.setState(rdds::HealthState::kError);

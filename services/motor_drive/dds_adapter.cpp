@@ -1,6 +1,9 @@
 #include "dds_adapter.h"
 
 #include <algorithm>
+#include <cmath>
+
+#include "rotamag/clock/clock.h"
 
 #include "rotamag/dds/msg_convert.h"
 
@@ -16,8 +19,9 @@ void quatToMsg(const Quat& q, msg::Quaternion& out) {
 
 }  // namespace
 
-SimMotorPort::SimMotorPort(dds::Writer<msg::MagnetCommand>& writer, const Vec3& retract_position, double safe_speed)
-    : MotorPort(retract_position), writer_(writer), safe_speed_(safe_speed) {
+SimMotorPort::SimMotorPort(dds::Writer<msg::MagnetCommand>& writer, const Vec3& retract_position, double safe_speed,
+                           bool monotonic_ticks)
+    : MotorPort(retract_position), writer_(writer), safe_speed_(safe_speed), monotonic_ticks_(monotonic_ticks) {
   sample_.header().frame_id("world");
   dds::toMsg(retract_position, sample_.safe_position());
   sample_.safe_speed(safe_speed);
@@ -45,6 +49,8 @@ void SimMotorPort::writeSchedule(const drive::OutputSchedule& s, bool enabled) {
   }
   sample_.schedule_period(s.period);
   with_schedule_ = true;
+  if (monotonic_ticks_)  // stamped at the tick (samples[0]'s instant), not at the write
+    stamp_override_ns_ = dds::nowNs() - (rotamag::monotonicNs() - static_cast<int64_t>(std::llround(s.start * 1e9)));
   write(s.samples[0], enabled);  // MotorPort keeps it as the last command (zero() starts from it)
 }
 
@@ -54,7 +60,8 @@ void SimMotorPort::writeCommand(const MagnetCommandData& cmd) {
     sample_.schedule_period(0);
   }
   with_schedule_ = false;
-  sample_.header().stamp_ns(dds::nowNs());
+  sample_.header().stamp_ns(stamp_override_ns_ != 0 ? stamp_override_ns_ : dds::nowNs());
+  stamp_override_ns_ = 0;
   dds::toMsg(cmd.position, sample_.position());
   quatToMsg(cmd.orientation, sample_.orientation());
   sample_.spin_angle(cmd.spin_angle);

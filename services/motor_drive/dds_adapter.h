@@ -24,7 +24,9 @@ namespace rotamag::motor {
 // which the plant's arm and motor play on their own; zero() and disabled commands carry no schedule.
 class SimMotorPort : public MotorPort {
  public:
-  SimMotorPort(dds::Writer<msg::MagnetCommand>& writer, const Vec3& retract_position, double safe_speed = 0);
+  // `monotonic_ticks`: as SimCoilPort (a schedule is stamped at its tick instant on the wall clock).
+  SimMotorPort(dds::Writer<msg::MagnetCommand>& writer, const Vec3& retract_position, double safe_speed = 0,
+               bool monotonic_ticks = false);
   void writeCommand(const MagnetCommandData& cmd) override;
   std::string name() const override { return std::string("sim:") + dds::topic::kMagnetCommand; }
   bool acceptsSchedule() const override { return safe_speed_ > 0; }
@@ -35,6 +37,8 @@ class SimMotorPort : public MotorPort {
   msg::MagnetCommand sample_;
   double safe_speed_ = 0;
   bool with_schedule_ = false;  // the next writeCommand comes from writeSchedule
+  bool monotonic_ticks_ = false;
+  int64_t stamp_override_ns_ = 0;
 };
 
 MagnetSetpoint fromMsg(const msg::MagnetSetpoint& m);

@@ -84,7 +84,7 @@ int run(int argc, char** argv) {
   } else {
     // Streams when a horizon is configured: the plant's arm and motor play the schedule through a stall.
     port = std::make_unique<SimMotorPort>(*command_writer, cfg.retract_position,
-                                          cfg.stream_horizon > 0 ? cfg.max_speed : 0.0);
+                                          cfg.stream_horizon > 0 ? cfg.max_speed : 0.0, !clock.simulated());
   }
   MotorDrive drive(cfg, *port);
 

@@ -23,6 +23,7 @@ namespace rotamag::plant {
 namespace {
 
 constexpr int64_t kErrorReportIntervalNs = 1'000'000'000;  // reportError at most once a second
+constexpr std::size_t kMaxQueuedCommands = 512;  // per topic, waiting for model time to reach their stamps
 constexpr double kResyncLag = 0.1;  // [s] behind the wall clock by more than this: drop the lag, count a resync
 
 using rotamag::monotonicNs;
@@ -64,6 +65,10 @@ using dds::toMsg;
 
 PlantDdsService::PlantDdsService(const PlantModel& model, dds::Node& node, CameraPublisher* cameras)
     : model_(model), node_(node), sim_(model), cameras_(cameras) {
+  // Commands apply when model time reaches their stamps (the drive's time axis), paced or simulated: a streamed
+  // schedule then plays where the drive computed it, also while the plant runs behind the wall clock.
+  queued_.reserve(256);
+  queued_magnet_.reserve(256);
   state_writer_ = node_.makeWriter<msg::CoilStatePubSubType>(dds::topic::kCoilState, "stream");
   truth_writer_ = node_.makeWriter<msg::DeviceStatePubSubType>(dds::topic::kGroundTruth, "stream");
   command_reader_ = node_.makeReader<msg::CoilCommandPubSubType>(
@@ -85,7 +90,7 @@ PlantDdsService::PlantDdsService(const PlantModel& model, dds::Node& node, Camer
 }
 
 PlantDdsService::~PlantDdsService() {
-  command_reader_.reset();  // no callback into pending_ / mutex_ (declared after the reader) while they go away
+  command_reader_.reset();  // no callback into queued_ / mutex_ (declared after the reader) while they go away
   magnet_reader_.reset();
 }
 
@@ -192,17 +197,15 @@ void PlantDdsService::onMagnetCommand(const msg::MagnetCommand& c) {
     m.safe_position = Vec3(c.safe_position().x(), c.safe_position().y(), c.safe_position().z());
     m.safe_speed = c.safe_speed();
   }
+  m.stamp_ns = c.header().stamp_ns();
   std::lock_guard<std::mutex> lock(mutex_);
-  if (queue_by_stamp_) {
-    queued_magnet_.emplace_back(c.header().stamp_ns(), m);  // applied at its own model instant
-    return;
-  }
-  pending_magnet_ = m;  // latest sample wins
+  if (queued_magnet_.size() >= kMaxQueuedCommands) queued_magnet_.erase(queued_magnet_.begin());
+  queued_magnet_.emplace_back(c.header().stamp_ns(), std::move(m));  // applied at its own model instant
 }
 
 void PlantDdsService::applyMagnet(const PendingMagnet& m) {
   if (m.schedule)
-    sim_.setMagnetSchedule(*m.schedule, m.safe_position, m.safe_speed, m.enabled);
+    sim_.setMagnetSchedule(*m.schedule, m.safe_position, m.safe_speed, m.enabled, clock_.modelTime(m.stamp_ns));
   else
     sim_.setMagnetCommand(m.position, m.orientation, m.spin_angle, m.spin_rate, m.enabled);
   node_.count("magnet_commands_applied");
@@ -286,34 +289,22 @@ void PlantDdsService::onCommand(const msg::CoilCommand& c) {
     p.schedule = std::move(s);
     p.safe_ramp_time = c.safe_ramp_time();
   }
+  p.stamp_ns = c.header().stamp_ns();
   std::lock_guard<std::mutex> lock(mutex_);
-  if (queue_by_stamp_) {
-    queued_.emplace_back(c.header().stamp_ns(), std::move(p));  // applied at its own model instant
-    return;
-  }
-  pending_ = std::move(p);  // latest sample wins
+  // Bounded: commands stamped far ahead of model time (a drive on another clock) must not pile up.
+  if (queued_.size() >= kMaxQueuedCommands) queued_.erase(queued_.begin());
+  queued_.emplace_back(c.header().stamp_ns(), std::move(p));  // applied at its own model instant
 }
 
 void PlantDdsService::applyCommand(const PendingCommand& p) {
-  // The command applies from the present model time: a schedule plays from here, a plain command is
-  // i_ref = current + rate (t - t_now) for <= 5 ms.
+  // A schedule plays on the drive's time axis: sample 0 at the model instant of its stamp (commands are applied once
+  // model time reaches their stamps, so that instant is at most one step back). A plain command applies from the
+  // present model time: i_ref = current + rate (t - t_now) for <= 5 ms.
   if (p.schedule)
-    sim_.setCommandSchedule(*p.schedule, p.safe_ramp_time, p.enabled);
+    sim_.setCommandSchedule(*p.schedule, p.safe_ramp_time, p.enabled, clock_.modelTime(p.stamp_ns));
   else
     sim_.setCommand(p.current, p.rate, p.enabled);
   node_.count("commands_applied");
-}
-
-void PlantDdsService::applyPending() {
-  std::optional<PendingCommand> p;
-  std::optional<PendingMagnet> m;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    p.swap(pending_);
-    m.swap(pending_magnet_);
-  }
-  if (m) applyMagnet(*m);
-  if (p) applyCommand(*p);
 }
 
 void PlantDdsService::applyQueued(int64_t stamp_ns) {
@@ -454,7 +445,7 @@ int PlantDdsService::run(const PlantRunOptions& options) {
   try {
     while (!dds::shutdown::requested()) {
       if (options.duration > 0 && sim_.time() >= options.duration - 0.5 * step) break;
-      applyPending();
+      applyQueued(clock_.stampNs(sim_.time() + 0.5 * step));  // every command stamped up to this step's start
       stepAndPublish(++tick, publish_every, false);
       if (!options.realtime) continue;
       deadline += step_ns;
@@ -500,12 +491,6 @@ int PlantDdsService::runLockstep(const PlantRunOptions& options) {
   const int quantum = std::max(1, static_cast<int>(std::lround(options.lockstep_quantum / step)));
   spdlog::info("plant: simulated clock (lock-step, a tick every {} ms = {} steps); waiting for [{}] before the first "
                "step", quantum * step * 1e3, quantum, wait);
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    queue_by_stamp_ = true;
-    queued_.reserve(256);
-    queued_magnet_.reserve(256);
-  }
   dds::SimClockMaster master(node_, dds::SimClockMaster::Options{options.lockstep_wait, options.lockstep_hold,
                                                                  options.lockstep_drop_after});
   node_.setState(dds::HealthState::kOk);

@@ -1,6 +1,7 @@
 #pragma once
 // DDS adapter of the plant simulator: the topics real amplifiers and a real swimmer would have.
-//   in : rotamag/coil/command        (stream) latest sample wins; invalid samples rejected and counted
+//   in : rotamag/coil/command        (stream) applied when model time reaches its stamp (the latest due wins; a streamed
+//                                    schedule plays on from there); invalid samples rejected and counted
 //        rotamag/magnet/command      (stream) the same, only with a commanded rotating_dipole (plant.yaml)
 //   out: rotamag/coil/state          (stream) at publish.state_rate
 //        rotamag/device/ground_truth (stream) one sample per device per publish tick and per camera frame instant
@@ -67,6 +68,7 @@ class PlantDdsService {
     bool enabled = false;
     std::shared_ptr<const drive::OutputSchedule> schedule;  // streamed command (null: plain)
     double safe_ramp_time = 0;
+    int64_t stamp_ns = 0;                                     // header stamp: where the schedule starts
   };
   void applyCommand(const PendingCommand& p);
 
@@ -79,13 +81,13 @@ class PlantDdsService {
     std::shared_ptr<const drive::OutputSchedule> schedule;  // streamed command (null: plain)
     Vec3 safe_position = Vec3::Zero();
     double safe_speed = 0.0;
+    int64_t stamp_ns = 0;
   };
 
   void onCommand(const msg::CoilCommand& command);  // DDS thread
   void onMagnetCommand(const msg::MagnetCommand& command);  // DDS thread
   void rejected(const char* what, uint64_t seq, const std::string& why);  // count, rate-limited report
   void applyMagnet(const PendingMagnet& m);
-  void applyPending();
   void applyQueued(int64_t stamp_ns);  // simulated clock: the latest queued command stamped at or before stamp_ns
   // One integration step to model tick `tick`, then its outputs: a camera frame at frame instants (awaited when
   // await_cameras), coil state and ground truth every publish_every ticks, ground truth with every frame.
@@ -111,11 +113,8 @@ class PlantDdsService {
   int magnet_publish_every_ = 1;  // steps per magnet-state sample
   uint32_t magnet_flags_ = 0;     // OR since the last magnet-state sample (integration thread)
 
-  std::mutex mutex_;                       // guards pending_ and the error rate limiter
-  std::optional<PendingCommand> pending_;
-  bool queue_by_stamp_ = false;                                // simulated clock
+  std::mutex mutex_;                       // guards the queues and the error rate limiter
   std::vector<std::pair<int64_t, PendingCommand>> queued_;     // (stamp, command) in arrival order
-  std::optional<PendingMagnet> pending_magnet_;
   std::vector<std::pair<int64_t, PendingMagnet>> queued_magnet_;
   bool magnet_rejected_ = false;                               // since the last magnet-state sample
   int64_t last_error_report_ns_ = 0;

@@ -47,7 +47,13 @@ struct HoverFigures {
   double span = 0;   // [s]
   int stalls = 0;
   uint64_t expired = 0;  // the drive's stream_expired counter
+  uint64_t resyncs = 0;  // the plant fell > 100 ms behind the wall clock and dropped the lag (during the record)
 };
+
+// A paced plant that cannot keep real time (the machine is overloaded: other work on the two cores) drops lag, and
+// a paced hover then drifts by itself (measured: 60-900 um in 30 s undisturbed, with and without streaming, at load
+// average 7-10): the comparison would judge the machine, not the drive. Such runs are reported and not judged.
+bool judged(const HoverFigures& a, const HoverFigures& b) { return a.resyncs == 0 && b.resyncs == 0; }
 
 // 30 s open-loop hover on a paced stack; with `stall`, the coil drive is stopped for 80 ms every 1.5 s.
 HoverFigures hover(const std::string& name, bool stall, double stream_horizon = -1) {
@@ -58,6 +64,7 @@ HoverFigures hover(const std::string& name, bool stall, double stream_horizon = 
   s.waitReady();
   s.sendVelocity(Vec3::Zero());
   s.advance(6);
+  const uint64_t resyncs_before = counter(s, "plant-sim", "resyncs");
   std::atomic<bool> done{false};
   std::atomic<int> stalls{0};
   std::thread stopper;
@@ -86,8 +93,11 @@ HoverFigures hover(const std::string& name, bool stall, double stream_horizon = 
   f.stalls = stalls;
   s.advance(0.5);  // the last health report
   f.expired = counter(s, "coil-drive", "stream_expired");
-  std::printf("%s: z drift %.2f um, trend %.2f um over %.1f s, %d stalls of 80 ms, stream ran out %llu times\n",
-              name.c_str(), f.drift * 1e6, f.trend * 1e6, f.span, f.stalls, static_cast<unsigned long long>(f.expired));
+  f.resyncs = counter(s, "plant-sim", "resyncs") - resyncs_before;
+  std::printf("%s: z drift %.2f um, trend %.2f um over %.1f s, %d stalls of 80 ms, stream ran out %llu times, plant "
+              "dropped lag %llu times\n",
+              name.c_str(), f.drift * 1e6, f.trend * 1e6, f.span, f.stalls, static_cast<unsigned long long>(f.expired),
+              static_cast<unsigned long long>(f.resyncs));
   return f;
 }
 
@@ -97,6 +107,7 @@ TEST(FieldContinuity, ShortDriveStallsDoNotMoveTheHover) {
   const HoverFigures quiet = hover("continuity_quiet", false);
   const HoverFigures stalled = hover("continuity_stalled", true);
   EXPECT_GE(stalled.stalls, 15) << "the stalls did not happen";
+  if (!judged(quiet, stalled)) GTEST_SKIP() << "the paced plant could not keep real time (machine overloaded)";
   EXPECT_EQ(stalled.expired, 0u) << "an 80 ms stall ran past the 120 ms horizon";
   EXPECT_LT(std::abs(stalled.drift - quiet.drift), 10e-6);
   EXPECT_LT(std::abs(stalled.trend - quiet.trend), 10e-6);
@@ -108,6 +119,7 @@ TEST(FieldContinuity, PlainCommandsSinkDuringTheSameStalls) {
   const HoverFigures quiet = hover("continuity_plain_quiet", false, 0.0);
   const HoverFigures stalled = hover("continuity_plain_stalled", true, 0.0);
   EXPECT_GE(stalled.stalls, 15);
+  if (!judged(quiet, stalled)) GTEST_SKIP() << "the paced plant could not keep real time (machine overloaded)";
   EXPECT_GT(std::abs(stalled.drift - quiet.drift), 30e-6) << "without streaming the stalls should sink the swimmer";
 }
 

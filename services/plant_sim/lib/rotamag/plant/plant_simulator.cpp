@@ -117,13 +117,14 @@ std::array<double, CoilSystem::kChannels> references(const PlantModel& model, co
 
 }  // namespace
 
-void PlantSimulator::setCommandSchedule(const drive::OutputSchedule& s, double safe_ramp_time, bool enabled) {
+void PlantSimulator::setCommandSchedule(const drive::OutputSchedule& s, double safe_ramp_time, bool enabled,
+                                        double start) {
   const double* y = N_VGetArrayPointer(cv_->y);
   const auto before = references(model_, inputs_, t_, y);
   CoilSchedule& cs = inputs_.schedule;
   cs.schedule.period = s.period;
   cs.schedule.count = s.count;
-  cs.schedule.start = t_;
+  cs.schedule.start = std::isnan(start) ? t_ : std::min(start, t_);
   std::copy(s.samples.begin(), s.samples.begin() + s.count, cs.schedule.samples.begin());
   for (auto& m : cs.safe.motion) {
     m.kind = drive::SafeMotion::Kind::kRampToZero;
@@ -189,7 +190,7 @@ void PlantSimulator::setMagnetCommand(const Vec3& position, const Quat& orientat
 }
 
 void PlantSimulator::setMagnetSchedule(const drive::OutputSchedule& s, const Vec3& safe_position, double safe_speed,
-                                       bool enabled) {
+                                       bool enabled, double start) {
   if (!hasCommandedMagnet()) return;
   if (!enabled || s.count < 1) {
     setMagnetCommand(Vec3::Zero(), Quat::Identity(), 0.0, 0.0, false);
@@ -197,7 +198,7 @@ void PlantSimulator::setMagnetSchedule(const drive::OutputSchedule& s, const Vec
   }
   const MagnetSnapshot before = magnetAt(inputs_.magnet, t_);
   auto sched = std::make_shared<drive::OutputSchedule>();
-  sched->start = t_;
+  sched->start = std::isnan(start) ? t_ : std::min(start, t_);
   sched->period = s.period;
   sched->count = s.count;
   std::copy(s.samples.begin(), s.samples.begin() + s.count, sched->samples.begin());
