@@ -3,7 +3,9 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <memory>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -29,6 +31,7 @@ using rotamag::FieldAllocator;
 using rotamag::configPath;
 using rotamag::loadCoilConfig;
 
+constexpr int kFinalZeroRepeats = 5;         // the last word, 20 ms apart
 constexpr double kShutdownGrace = 1.0;       // [s] hard stop of the loop after a shutdown request
 constexpr double kRejectReportPeriod = 0.2;  // [s] at most this often a rejection goes to health as an error
 constexpr double kStatsLogPeriod = 10.0;     // [s]
@@ -264,8 +267,13 @@ int run(int argc, char** argv) {
   }
 
   // Whatever happened above, the last word to the amplifiers is zero.
+  // Repeated a few times over 100 ms: a best-effort keep-last reader that is behind (streamed commands are kB)
+  // must still get it before this writer goes away.
   try {
-    port->zero();
+    for (int k = 0; k < kFinalZeroRepeats; ++k) {
+      port->zero();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
   } catch (const std::exception& e) {
     spdlog::error("[coil_drive] final zero failed: {}", e.what());
   }

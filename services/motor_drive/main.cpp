@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <chrono>
 #include <memory>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -33,6 +35,7 @@ using rotamag::drive::PeriodicLoop;
 using rotamag::drive::modeName;
 using rotamag::drive::tryRealtime;
 
+constexpr int kFinalZeroRepeats = 5;         // the last word, 20 ms apart
 constexpr double kShutdownGrace = 1.0;       // [s] beyond shutdown_ramp_time: hard stop of the loop
 constexpr double kRejectReportPeriod = 0.2;  // [s] at most this often a rejection goes to health as an error
 constexpr double kStatsLogPeriod = 10.0;     // [s]
@@ -237,8 +240,13 @@ int run(int argc, char** argv) {
   }
 
   // Whatever happened above, the last word to the motor is the safe state (retract point, no spin).
+  // Repeated a few times over 100 ms: a best-effort keep-last reader that is behind (streamed commands are kB)
+  // must still get it before this writer goes away.
   try {
-    port->zero();
+    for (int k = 0; k < kFinalZeroRepeats; ++k) {
+      port->zero();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
   } catch (const std::exception& e) {
     spdlog::error("[motor_drive] final zero failed: {}", e.what());
   }

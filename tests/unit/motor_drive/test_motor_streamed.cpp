@@ -122,3 +122,24 @@ TEST(MotorStreamed, StallBeyondTheHorizonResumesFromThePlayedMotion) {
 
 }  // namespace
 }  // namespace rotamag::motor
+
+namespace rotamag::motor {
+namespace {
+
+// Late ticks (a loaded machine): the reference steps through the gap in the schedule's own steps and stays within
+// every hard limit.
+TEST(MotorStreamed, LateTicksStayWithinTheHardLimits) {
+  Rig r;
+  const MagnetSetpoint sp = setpoint(kWork, Vec3::UnitY(), 30.0);
+  long k = 0;
+  for (int n = 0; n < 6000; ++n) {
+    if (n % 20 == 0) r.drive.applySetpoint(sp, k * 1e-3);
+    k += (n % 50 == 49) ? 9 : 1;  // every 50th tick 9 ms late
+    r.tickAt(k);
+  }
+  EXPECT_EQ(r.drive.core().status().hard_clamps, 0u) << r.drive.core().status().last_error;
+  EXPECT_LT((r.port.last().cmd.position - kWork).norm(), 1e-9);
+}
+
+}  // namespace
+}  // namespace rotamag::motor
