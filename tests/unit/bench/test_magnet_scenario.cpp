@@ -144,7 +144,8 @@ TEST(MagnetScenario, ShippedMagnetComposeFileIsValid) {
   EXPECT_EQ(startOrder(c), (std::vector<std::string>{"plant", "motor-drive", "localization", "field-planner", "scenario"}));
   EXPECT_EQ(c.find("plant")->command[2], "/cfg/plant_magnet.yaml");
   EXPECT_EQ(c.find("field-planner")->command[2], "/cfg/planner_magnet.yaml");
-  EXPECT_EQ(c.find("localization")->command[2], "/cfg/localization_magnet.yaml");
+  // Off unless ROTAMAG_MAGNET_LOCALIZATION names the rig's localization file (the compose file says why).
+  EXPECT_EQ(c.find("localization")->command[2], "/cfg/none");
   EXPECT_TRUE(c.find("localization")->optional);
   const auto& job = *c.find("scenario");
   EXPECT_TRUE(job.job);
