@@ -9,13 +9,9 @@
 
 namespace rotamag {
 
-namespace {
-
-bool insideBox(const Vec3& p, const Vec3& lo, const Vec3& hi) {
-  return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
+bool withinReach(const Vec3& p, const PlacementLimits& l) {
+  return (p.array() >= l.box_min.array()).all() && (p.array() <= l.box_max.array()).all();
 }
-
-}  // namespace
 
 MagnetAim aimFreeAxis(const Vec3& magnet_position, const Vec3& device_position, const Vec3& field_axis) {
   MagnetAim a;
@@ -69,7 +65,7 @@ MagnetAim aimFixedAxis(const Vec3& device_position, const Vec3& field_axis, cons
   auto consider = [&](const Vec3& p, const Vec3& w_a, magnet::PositionKind kind) {
     ++best.candidates;
     const Vec3 magnet_pos = device_position - p;
-    if (!insideBox(magnet_pos, limits.box_min, limits.box_max)) {
+    if (!withinReach(magnet_pos, limits)) {
       ++below;
       return;
     }

@@ -24,6 +24,9 @@ struct PlacementLimits {
   double sightline_clearance = 0.025;       // [m] magnet radius + margin from a line of sight
 };
 
+// True when the magnet centre p is inside the arm's box.
+bool withinReach(const Vec3& p, const PlacementLimits& limits);
+
 struct MagnetAim {
   bool ok = false;
   Vec3 magnet_position = Vec3::Zero();      // world [m]

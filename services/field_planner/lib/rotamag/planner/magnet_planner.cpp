@@ -24,10 +24,6 @@ std::string vec(const Vec3& v) {
 
 bool finiteNonZero(const Vec3& v) { return v.allFinite() && v.norm() > 1e-12; }
 
-bool insideBox(const Vec3& p, const PlacementLimits& l) {
-  return (p.array() >= l.box_min.array()).all() && (p.array() <= l.box_max.array()).all();
-}
-
 }  // namespace
 
 void MagnetPlannerConfig::validate() const {
@@ -100,7 +96,7 @@ bool MagnetPlanner::task(const MagnetTask& t, int64_t now_ns, MagnetPlannerSink&
         return reject(e.what());
       }
       for (std::size_t i = 0; i < t.trajectory.size(); ++i)
-        if (!insideBox(t.trajectory[i].position, config_.limits))
+        if (!withinReach(t.trajectory[i].position, config_.limits))
           return reject("trajectory waypoint " + std::to_string(i) + " " + vec(t.trajectory[i].position) +
                         " outside the magnet's box");
       break;
@@ -239,7 +235,7 @@ void MagnetPlanner::step(int64_t now_ns, MagnetPlannerSink& sink) {
         // eq 5 at the magnet's measured position: the axis must be right where the magnet is now.
         aim = aimFreeAxis(magnet_fresh ? magnet_ : target, device_, w_h);
         aim.magnet_position = target;
-        if (aim.ok && !insideBox(target, config_.limits)) {
+        if (aim.ok && !withinReach(target, config_.limits)) {
           aim.ok = false;
           aim.reason = "magnet target " + vec(target) + " outside the magnet's box";
         }
@@ -262,8 +258,8 @@ void MagnetPlanner::step(int64_t now_ns, MagnetPlannerSink& sink) {
             st.measured_speed = (history_.back().second - it->second).dot(direction.normalized()) / span;
         }
         if (task_.profile == SpinProfile::kLateralSearch) {
-          st.expected_speed = search_.rate() * per_rad;
-          rate = search_.update(dt, st.measured_speed, st.expected_speed);
+          // Judged against the rate in force over the window, before the search changes it.
+          rate = search_.update(dt, st.measured_speed, search_.rate() * per_rad);
         } else if (task_.profile == SpinProfile::kConstant && !task_.allow_step_out && rate > st.sync_limit) {
           rate = st.sync_limit;
           st.spin_limited = true;
