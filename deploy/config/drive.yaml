@@ -31,6 +31,15 @@ max_omega: 188.4955592    # rad/s  (2 pi 30 Hz)
 max_field: 0.012          # T
 allocation_margin: 0.98   # fraction of the current / voltage limits (coils.yaml) the allocator may use
 
+# Streamed output (docs/drive.md "Streamed output"): with the sim port every coil command carries the next
+# `horizon` of samples at rate_hz, which the simulated amplifiers play on their own, so a drive stall shorter than
+# the horizon changes nothing; past it every channel ramps linearly to 0 A over safe_ramp_time and the amplifiers
+# flag it (CoilState.fault_flags bit3). horizon 0 = plain commands (held by the amplifiers). The comedi port
+# writes single samples (the Sensoray 626 has no analog-output command support; docs/drive.md).
+stream:
+  horizon: 0.12           # s  (120 samples at 1 kHz; at most 255 loop periods)
+  safe_ramp_time: 0.02    # s
+
 comedi:                   # used when port: comedi (the seed's Sensoray 626 + three AMC S16A8, seed ch.2 sec.4.1)
   device: /dev/comedi0
   subdevice: -1           # -1: first analog-output subdevice

@@ -27,6 +27,12 @@ workspace:                 # the magnet centre stays inside min..max and min_cle
   device_max: [0.30, 0.30, 0.0]
   min_clearance: 0.04
 
+stream:                    # streamed output (docs/drive.md "Streamed output"), with the sim port
+  horizon: 0.12            # [s] each command carries this much of the coming motion; 0 = plain commands
+  period: 0.004            # [s] sample spacing (a whole number of loop periods)
+                           # past the horizon (a stalled drive): keep spinning at the last rate (ch.4 eq 22),
+                           # hold the orientation, move to retract.position at <= limits.max_speed per axis
+
 retract:                   # the safe state: no spin, here (a stopped magnet pulls hardest)
   position: [0.0, 0.0, 0.28]
   rotation_axis: [1, 0, 0] # world spin axis at start

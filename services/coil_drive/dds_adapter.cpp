@@ -1,18 +1,24 @@
 #include "dds_adapter.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
+
+#include "rotamag/clock/clock.h"
 
 #include "rotamag/dds/msg_convert.h"
 
 namespace rotamag::drive {
 
-SimCoilPort::SimCoilPort(dds::Writer<msg::CoilCommand>& writer) : writer_(writer) {
+SimCoilPort::SimCoilPort(dds::Writer<msg::CoilCommand>& writer, double safe_ramp_time, bool monotonic_ticks)
+    : writer_(writer), safe_ramp_time_(safe_ramp_time), monotonic_ticks_(monotonic_ticks) {
   sample_.header().frame_id("coils");
+  sample_.schedule().reserve(kMaxScheduleSamples);  // the loop does not allocate
 }
 
 void SimCoilPort::writeCurrents(const Vec3& currents, const Vec3& rates, bool enabled) {
-  sample_.header().stamp_ns(dds::nowNs());
+  sample_.header().stamp_ns(stamp_override_ns_ != 0 ? stamp_override_ns_ : dds::nowNs());
+  stamp_override_ns_ = 0;
   for (int c = 0; c < 3; ++c) {
     sample_.current()[c] = currents[c];
     sample_.current_rate()[c] = rates[c];
@@ -23,7 +29,29 @@ void SimCoilPort::writeCurrents(const Vec3& currents, const Vec3& rates, bool en
   writer_.write(sample_);
 }
 
-void SimCoilPort::zero() { writeCurrents(Vec3::Zero(), Vec3::Zero(), false); }
+void SimCoilPort::zero() {
+  sample_.schedule().clear();
+  sample_.schedule_period(0);
+  writeCurrents(Vec3::Zero(), Vec3::Zero(), false);
+}
+
+void SimCoilPort::writeSchedule(const OutputSchedule& s, bool enabled) {
+  auto& out = sample_.schedule();
+  out.resize(static_cast<std::size_t>(s.count));  // within the reserved capacity
+  for (int j = 0; j < s.count; ++j)
+    for (int c = 0; c < 3; ++c) {
+      out[j].current()[c] = s.samples[j].value[c];
+      out[j].current_rate()[c] = s.samples[j].rate[c];
+    }
+  sample_.schedule_period(s.period);
+  sample_.safe_ramp_time(safe_ramp_time_);
+  // The amplifiers play samples[0] at the stamp's instant: stamp the tick, not the write (which comes a few us to
+  // ms later under load), so successive schedules meet exactly at the amplifiers.
+  if (monotonic_ticks_)
+    stamp_override_ns_ = dds::nowNs() - (rotamag::monotonicNs() - static_cast<int64_t>(std::llround(s.start * 1e9)));
+  const OutputFrame& f = s.samples[0];
+  writeCurrents(Vec3(f.value[0], f.value[1], f.value[2]), Vec3(f.rate[0], f.rate[1], f.rate[2]), enabled);
+}
 
 FieldSetpoint fromMsg(const msg::RotatingFieldSetpoint& m) {
   FieldSetpoint sp;

@@ -18,13 +18,18 @@
 namespace rotamag::drive {
 
 // Publishes every command on rotamag/coil/command (role stream) for the plant simulator (or any amplifier
-// bridge). zero() publishes exact zeros with enabled = false. It does not measure: the plant simulator
-// publishes rotamag/coil/state itself.
+// bridge). zero() publishes exact zeros with enabled = false and no schedule. It does not measure: the plant
+// simulator publishes rotamag/coil/state itself. With safe_ramp_time > 0 it streams (docs/drive.md "Streamed
+// output"): each command carries the drive's next samples, which the simulated amplifiers play on their own.
 class SimCoilPort : public CoilPort {
  public:
-  explicit SimCoilPort(dds::Writer<msg::CoilCommand>& writer);
+  // `monotonic_ticks`: the drive's tick times are CLOCK_MONOTONIC seconds (the wall clock), so a schedule's stamp is
+  // moved back from the write to its tick instant (its samples[0]); false on the simulated clock (stamps are exact).
+  explicit SimCoilPort(dds::Writer<msg::CoilCommand>& writer, double safe_ramp_time = 0, bool monotonic_ticks = false);
   void writeCurrents(const Vec3& currents, const Vec3& rates, bool enabled) override;
   void zero() override;
+  bool acceptsSchedule() const override { return safe_ramp_time_ > 0; }
+  void writeSchedule(const OutputSchedule& s, bool enabled) override;
   std::string name() const override { return std::string("sim:") + dds::topic::kCoilCommand; }
   // Provenance of the setpoint in force, copied into every command (end-to-end latency, docs/performance.md).
   void setSourceFrameStamp(int64_t stamp_ns) { source_frame_stamp_ns_ = stamp_ns; }
@@ -33,6 +38,9 @@ class SimCoilPort : public CoilPort {
   dds::Writer<msg::CoilCommand>& writer_;
   msg::CoilCommand sample_;
   int64_t source_frame_stamp_ns_ = 0;
+  double safe_ramp_time_ = 0;
+  bool monotonic_ticks_ = false;
+  int64_t stamp_override_ns_ = 0;  // != 0: the stamp of the command being written (a schedule's tick instant)
 };
 
 FieldSetpoint fromMsg(const msg::RotatingFieldSetpoint& m);

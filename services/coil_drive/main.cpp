@@ -3,7 +3,9 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <memory>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -29,14 +31,18 @@ using rotamag::FieldAllocator;
 using rotamag::configPath;
 using rotamag::loadCoilConfig;
 
+constexpr int kFinalZeroRepeats = 5;         // the last word, 20 ms apart
 constexpr double kShutdownGrace = 1.0;       // [s] hard stop of the loop after a shutdown request
 constexpr double kRejectReportPeriod = 0.2;  // [s] at most this often a rejection goes to health as an error
 constexpr double kStatsLogPeriod = 10.0;     // [s]
 const std::string kMeasuredStateCounter = "measured_coil_state";
 
 std::unique_ptr<CoilPort> makePort(const DriveConfig& cfg, const CoilConfig& coils,
-                                   rdds::Writer<msg::CoilCommand>* command_writer) {
-  if (cfg.port == "sim") return std::make_unique<SimCoilPort>(*command_writer);
+                                   rdds::Writer<msg::CoilCommand>* command_writer, bool wall_clock) {
+  // The sim port streams when a horizon is configured (the simulated amplifiers play the schedule).
+  if (cfg.port == "sim")
+    return std::make_unique<SimCoilPort>(*command_writer, cfg.stream_horizon > 0 ? cfg.safe_ramp_time : 0.0,
+                                         wall_clock);
 #ifdef ROTAMAG_HAVE_COMEDI
   if (cfg.port == "comedi") return std::make_unique<ComediCoilPort>(cfg.comedi, coils.channelLimits());
 #else
@@ -83,7 +89,7 @@ int run(int argc, char** argv) {
 
   std::unique_ptr<CoilPort> port;
   try {
-    port = makePort(cfg, coils, command_writer.get());
+    port = makePort(cfg, coils, command_writer.get(), !clock.simulated());
   } catch (const std::exception& e) {
     node.reportError(std::string("cannot open port: ") + e.what());
     node.setState(rdds::HealthState::kError);
@@ -128,6 +134,9 @@ int run(int argc, char** argv) {
     }
   }
 
+  if (drive.core().streaming())
+    spdlog::info("[coil_drive] streamed output: {} s of samples per command, then {} s ramp to 0 A",
+                 cfg.stream_horizon, cfg.safe_ramp_time);
   spdlog::info("[coil_drive] port {}, {} Hz, watchdog {} s, max {} T at {} rad/s, mode {}, {} clock", port->name(),
                cfg.rate_hz, cfg.watchdog_timeout, cfg.max_field, cfg.max_omega, modeName(drive.mode()),
                clock.simulated() ? "simulated (lock-step)" : "wall");
@@ -213,6 +222,13 @@ int run(int argc, char** argv) {
               drive.mode() == DriveMode::kDisabled)
             node.setState(rdds::HealthState::kOk);
           break;
+        case DriveEvent::Kind::kStreamExpired:
+          // The drive was not scheduled for longer than the horizon: the amplifiers went to 0 A (they flag it on
+          // rotamag/coil/state as it happens); reported here once the drive runs again.
+          node.count("stream_expired");
+          node.reportError(e.message);
+          spdlog::warn("[coil_drive] {}", e.message);
+          break;
         case DriveEvent::Kind::kMeasurement:
           node.count("measure_errors");
           node.reportError(e.message);
@@ -251,8 +267,13 @@ int run(int argc, char** argv) {
   }
 
   // Whatever happened above, the last word to the amplifiers is zero.
+  // Repeated a few times over 100 ms: a best-effort keep-last reader that is behind (streamed commands are kB)
+  // must still get it before this writer goes away.
   try {
-    port->zero();
+    for (int k = 0; k < kFinalZeroRepeats; ++k) {
+      port->zero();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
   } catch (const std::exception& e) {
     spdlog::error("[coil_drive] final zero failed: {}", e.what());
   }

@@ -1,6 +1,9 @@
 #include "dds_adapter.h"
 
 #include <algorithm>
+#include <cmath>
+
+#include "rotamag/clock/clock.h"
 
 #include "rotamag/dds/msg_convert.h"
 
@@ -16,13 +19,49 @@ void quatToMsg(const Quat& q, msg::Quaternion& out) {
 
 }  // namespace
 
-SimMotorPort::SimMotorPort(dds::Writer<msg::MagnetCommand>& writer, const Vec3& retract_position)
-    : MotorPort(retract_position), writer_(writer) {
+SimMotorPort::SimMotorPort(dds::Writer<msg::MagnetCommand>& writer, const Vec3& retract_position, double safe_speed,
+                           bool monotonic_ticks)
+    : MotorPort(retract_position), writer_(writer), safe_speed_(safe_speed), monotonic_ticks_(monotonic_ticks) {
   sample_.header().frame_id("world");
+  dds::toMsg(retract_position, sample_.safe_position());
+  sample_.safe_speed(safe_speed);
+  sample_.schedule().reserve(drive::kMaxScheduleSamples);  // the loop does not allocate
+}
+
+void SimMotorPort::writeSchedule(const drive::OutputSchedule& s, bool enabled) {
+  auto& out = sample_.schedule();
+  out.resize(static_cast<std::size_t>(s.count));  // within the reserved capacity
+  for (int j = 0; j < s.count; ++j) {
+    const drive::OutputFrame& f = s.samples[j];
+    msg::MagnetSample& m = out[j];
+    dds::toMsg(Vec3(f.value[kOutPosition], f.value[kOutPosition + 1], f.value[kOutPosition + 2]), m.position());
+    dds::toMsg(Vec3(f.rate[kOutPosition], f.rate[kOutPosition + 1], f.rate[kOutPosition + 2]), m.velocity());
+    m.orientation().w(f.value[kOutOrientation]);
+    m.orientation().x(f.value[kOutOrientation + 1]);
+    m.orientation().y(f.value[kOutOrientation + 2]);
+    m.orientation().z(f.value[kOutOrientation + 3]);
+    m.orientation_rate().w(f.rate[kOutOrientation]);
+    m.orientation_rate().x(f.rate[kOutOrientation + 1]);
+    m.orientation_rate().y(f.rate[kOutOrientation + 2]);
+    m.orientation_rate().z(f.rate[kOutOrientation + 3]);
+    m.spin_angle(f.value[kOutSpin]);
+    m.spin_rate(f.rate[kOutSpin]);
+  }
+  sample_.schedule_period(s.period);
+  with_schedule_ = true;
+  if (monotonic_ticks_)  // stamped at the tick (samples[0]'s instant), not at the write
+    stamp_override_ns_ = dds::nowNs() - (rotamag::monotonicNs() - static_cast<int64_t>(std::llround(s.start * 1e9)));
+  write(s.samples[0], enabled);  // MotorPort keeps it as the last command (zero() starts from it)
 }
 
 void SimMotorPort::writeCommand(const MagnetCommandData& cmd) {
-  sample_.header().stamp_ns(dds::nowNs());
+  if (!with_schedule_ || !cmd.enabled) {
+    sample_.schedule().clear();
+    sample_.schedule_period(0);
+  }
+  with_schedule_ = false;
+  sample_.header().stamp_ns(stamp_override_ns_ != 0 ? stamp_override_ns_ : dds::nowNs());
+  stamp_override_ns_ = 0;
   dds::toMsg(cmd.position, sample_.position());
   quatToMsg(cmd.orientation, sample_.orientation());
   sample_.spin_angle(cmd.spin_angle);

@@ -20,15 +20,25 @@ namespace rotamag::motor {
 // Publishes every command on rotamag/magnet/command (role stream) for the plant simulator (or a robot bridge).
 // zero() publishes the hold at the retract point with spin rate 0 and enabled = false. It does not measure:
 // the plant publishes rotamag/magnet/state itself.
+// With safe_speed > 0 it streams (docs/drive.md "Streamed output"): each command carries the drive's next samples,
+// which the plant's arm and motor play on their own; zero() and disabled commands carry no schedule.
 class SimMotorPort : public MotorPort {
  public:
-  SimMotorPort(dds::Writer<msg::MagnetCommand>& writer, const Vec3& retract_position);
+  // `monotonic_ticks`: as SimCoilPort (a schedule is stamped at its tick instant on the wall clock).
+  SimMotorPort(dds::Writer<msg::MagnetCommand>& writer, const Vec3& retract_position, double safe_speed = 0,
+               bool monotonic_ticks = false);
   void writeCommand(const MagnetCommandData& cmd) override;
   std::string name() const override { return std::string("sim:") + dds::topic::kMagnetCommand; }
+  bool acceptsSchedule() const override { return safe_speed_ > 0; }
+  void writeSchedule(const drive::OutputSchedule& s, bool enabled) override;
 
  private:
   dds::Writer<msg::MagnetCommand>& writer_;
   msg::MagnetCommand sample_;
+  double safe_speed_ = 0;
+  bool with_schedule_ = false;  // the next writeCommand comes from writeSchedule
+  bool monotonic_ticks_ = false;
+  int64_t stamp_override_ns_ = 0;
 };
 
 MagnetSetpoint fromMsg(const msg::MagnetSetpoint& m);

@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <chrono>
 #include <memory>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -33,6 +35,7 @@ using rotamag::drive::PeriodicLoop;
 using rotamag::drive::modeName;
 using rotamag::drive::tryRealtime;
 
+constexpr int kFinalZeroRepeats = 5;         // the last word, 20 ms apart
 constexpr double kShutdownGrace = 1.0;       // [s] beyond shutdown_ramp_time: hard stop of the loop
 constexpr double kRejectReportPeriod = 0.2;  // [s] at most this often a rejection goes to health as an error
 constexpr double kStatsLogPeriod = 10.0;     // [s]
@@ -82,7 +85,9 @@ int run(int argc, char** argv) {
     port = std::make_unique<CanopenMotorPort>(cfg.canopen, *can, *arm, cfg.retract_position,
                                               [&clock] { return clock.get().now(); });
   } else {
-    port = std::make_unique<SimMotorPort>(*command_writer, cfg.retract_position);
+    // Streams when a horizon is configured: the plant's arm and motor play the schedule through a stall.
+    port = std::make_unique<SimMotorPort>(*command_writer, cfg.retract_position,
+                                          cfg.stream_horizon > 0 ? cfg.max_speed : 0.0, !clock.simulated());
   }
   MotorDrive drive(cfg, *port);
 
@@ -195,6 +200,12 @@ int run(int argc, char** argv) {
               drive.mode() == DriveMode::kDisabled)
             node.setState(rdds::HealthState::kOk);
           break;
+        case DriveEvent::Kind::kStreamExpired:
+          // Stalled beyond the horizon: the magnet went on spinning towards the retract point; reported on resume.
+          node.count("stream_expired");
+          node.reportError(e.message);
+          spdlog::warn("[motor_drive] {}", e.message);
+          break;
         case DriveEvent::Kind::kMeasurement:
           node.count("measure_errors");
           node.reportError(e.message);
@@ -229,8 +240,13 @@ int run(int argc, char** argv) {
   }
 
   // Whatever happened above, the last word to the motor is the safe state (retract point, no spin).
+  // Repeated a few times over 100 ms: a best-effort keep-last reader that is behind (streamed commands are kB)
+  // must still get it before this writer goes away.
   try {
-    port->zero();
+    for (int k = 0; k < kFinalZeroRepeats; ++k) {
+      port->zero();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
   } catch (const std::exception& e) {
     spdlog::error("[motor_drive] final zero failed: {}", e.what());
   }

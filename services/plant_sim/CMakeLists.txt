@@ -4,7 +4,7 @@
 file(GLOB_RECURSE ROTAMAG_PLANT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/rotamag/*.cpp)
 add_library(rotamag_plant STATIC ${ROTAMAG_PLANT_SOURCES})
 target_include_directories(rotamag_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
-target_link_libraries(rotamag_plant PUBLIC rotamag_core rotamag_config
+target_link_libraries(rotamag_plant PUBLIC rotamag_core rotamag_drive_core rotamag_config
   SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
   yaml-cpp spdlog::spdlog Threads::Threads)
 

@@ -23,6 +23,7 @@ namespace rotamag::plant {
 namespace {
 
 constexpr int64_t kErrorReportIntervalNs = 1'000'000'000;  // reportError at most once a second
+constexpr std::size_t kMaxQueuedCommands = 512;  // per topic, waiting for model time to reach their stamps
 constexpr double kResyncLag = 0.1;  // [s] behind the wall clock by more than this: drop the lag, count a resync
 
 using rotamag::monotonicNs;
@@ -64,6 +65,10 @@ using dds::toMsg;
 
 PlantDdsService::PlantDdsService(const PlantModel& model, dds::Node& node, CameraPublisher* cameras)
     : model_(model), node_(node), sim_(model), cameras_(cameras) {
+  // Commands apply when model time reaches their stamps (the drive's time axis), paced or simulated: a streamed
+  // schedule then plays where the drive computed it, also while the plant runs behind the wall clock.
+  queued_.reserve(256);
+  queued_magnet_.reserve(256);
   state_writer_ = node_.makeWriter<msg::CoilStatePubSubType>(dds::topic::kCoilState, "stream");
   truth_writer_ = node_.makeWriter<msg::DeviceStatePubSubType>(dds::topic::kGroundTruth, "stream");
   command_reader_ = node_.makeReader<msg::CoilCommandPubSubType>(
@@ -85,13 +90,13 @@ PlantDdsService::PlantDdsService(const PlantModel& model, dds::Node& node, Camer
 }
 
 PlantDdsService::~PlantDdsService() {
-  command_reader_.reset();  // no callback into pending_ / mutex_ (declared after the reader) while they go away
+  command_reader_.reset();  // no callback into queued_ / mutex_ (declared after the reader) while they go away
   magnet_reader_.reset();
 }
 
-std::string PlantDdsService::validateMagnetCommand(const msg::MagnetCommand& c) {
-  const auto& p = c.position();
-  const auto& q = c.orientation();
+namespace {
+
+std::string validatePose(const msg::Vector3& p, const msg::Quaternion& q, double angle, double rate) {
   if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) return "non-finite position";
   if (!std::isfinite(q.w()) || !std::isfinite(q.x()) || !std::isfinite(q.y()) || !std::isfinite(q.z()))
     return "non-finite orientation";
@@ -101,7 +106,32 @@ std::string PlantDdsService::validateMagnetCommand(const msg::MagnetCommand& c) 
     why << "orientation is not a unit quaternion (|q| = " << n << ")";
     return why.str();
   }
-  if (!std::isfinite(c.spin_angle()) || !std::isfinite(c.spin_rate())) return "non-finite spin angle or rate";
+  if (!std::isfinite(angle) || !std::isfinite(rate)) return "non-finite spin angle or rate";
+  return {};
+}
+
+}  // namespace
+
+std::string PlantDdsService::validateMagnetCommand(const msg::MagnetCommand& c) {
+  std::string why = validatePose(c.position(), c.orientation(), c.spin_angle(), c.spin_rate());
+  if (!why.empty() || c.schedule().empty()) return why;
+  if (!(std::isfinite(c.schedule_period()) && c.schedule_period() > 0 && c.schedule_period() <= 0.1))
+    return "schedule_period " + std::to_string(c.schedule_period()) + " s not in (0, 0.1]";
+  const auto& sp = c.safe_position();
+  if (!(std::isfinite(c.safe_speed()) && c.safe_speed() > 0) || !std::isfinite(sp.x()) || !std::isfinite(sp.y()) ||
+      !std::isfinite(sp.z()))
+    return "safe_position must be finite and safe_speed finite and > 0";
+  for (std::size_t j = 0; j < c.schedule().size(); ++j) {
+    const msg::MagnetSample& m = c.schedule()[j];
+    why = validatePose(m.position(), m.orientation(), m.spin_angle(), m.spin_rate());
+    const auto& v = m.velocity();
+    const auto& dq = m.orientation_rate();
+    if (why.empty() && !(std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()) &&
+                         std::isfinite(dq.w()) && std::isfinite(dq.x()) && std::isfinite(dq.y()) &&
+                         std::isfinite(dq.z())))
+      why = "non-finite velocity or orientation rate";
+    if (!why.empty()) return "schedule[" + std::to_string(j) + "]: " + why;
+  }
   return {};
 }
 
@@ -144,38 +174,88 @@ void PlantDdsService::onMagnetCommand(const msg::MagnetCommand& c) {
   m.spin_angle = c.spin_angle();
   m.spin_rate = c.spin_rate();
   m.enabled = c.enabled();
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (queue_by_stamp_) {
-    queued_magnet_.emplace_back(c.header().stamp_ns(), m);  // applied at its own model instant
-    return;
+  if (!c.schedule().empty()) {
+    // Streamed command (docs/drive.md "Streamed output"): the arm and motor play it until the next one replaces it.
+    auto s = std::make_shared<drive::OutputSchedule>();
+    s->period = c.schedule_period();
+    s->count = static_cast<int>(std::min<std::size_t>(c.schedule().size(), drive::kMaxScheduleSamples));
+    for (int j = 0; j < s->count; ++j) {
+      const msg::MagnetSample& in = c.schedule()[j];
+      drive::OutputFrame& f = s->samples[j];
+      f.count = 8;
+      const double v[8] = {in.position().x(), in.position().y(), in.position().z(), in.orientation().w(),
+                           in.orientation().x(), in.orientation().y(), in.orientation().z(), in.spin_angle()};
+      const double r[8] = {in.velocity().x(), in.velocity().y(), in.velocity().z(), in.orientation_rate().w(),
+                           in.orientation_rate().x(), in.orientation_rate().y(), in.orientation_rate().z(),
+                           in.spin_rate()};
+      for (int i = 0; i < 8; ++i) {
+        f.value[i] = v[i];
+        f.rate[i] = r[i];
+      }
+    }
+    m.schedule = std::move(s);
+    m.safe_position = Vec3(c.safe_position().x(), c.safe_position().y(), c.safe_position().z());
+    m.safe_speed = c.safe_speed();
   }
-  pending_magnet_ = m;  // latest sample wins
+  m.stamp_ns = c.header().stamp_ns();
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (queued_magnet_.size() >= kMaxQueuedCommands) queued_magnet_.erase(queued_magnet_.begin());
+  queued_magnet_.emplace_back(c.header().stamp_ns(), std::move(m));  // applied at its own model instant
 }
 
 void PlantDdsService::applyMagnet(const PendingMagnet& m) {
-  sim_.setMagnetCommand(m.position, m.orientation, m.spin_angle, m.spin_rate, m.enabled);
+  if (m.schedule)
+    sim_.setMagnetSchedule(*m.schedule, m.safe_position, m.safe_speed, m.enabled, clock_.modelTime(m.stamp_ns));
+  else
+    sim_.setMagnetCommand(m.position, m.orientation, m.spin_angle, m.spin_rate, m.enabled);
   node_.count("magnet_commands_applied");
 }
 
-std::string PlantDdsService::validateCommand(const PlantModel& model, const msg::CoilCommand& c) {
+namespace {
+
+std::string validateCurrents(const PlantModel& model, const double* current, const double* rate, const char* what) {
   std::ostringstream why;
   for (int ch = 0; ch < PlantModel::kChannels; ++ch) {
-    const double i = c.current()[ch];
-    const double r = c.current_rate()[ch];
+    const double i = current[ch];
+    const double r = rate[ch];
     const AmplifierChannel& a = model.amplifier(ch);
     if (!std::isfinite(i) || !std::isfinite(r)) {
-      why << "channel " << ch << ": non-finite current or rate";
+      why << what << "channel " << ch << ": non-finite current or rate";
       return why.str();
     }
     if (std::abs(i) > a.peak_current) {
-      why << "channel " << ch << ": current " << i << " A beyond the peak rating " << a.peak_current << " A";
+      why << what << "channel " << ch << ": current " << i << " A beyond the peak rating " << a.peak_current << " A";
       return why.str();
     }
     const double max_rate = 10.0 * a.supply_voltage / a.inductance;
     if (std::abs(r) > max_rate) {
-      why << "channel " << ch << ": current rate " << r << " A/s beyond 10 V_supply/L = " << max_rate << " A/s";
+      why << what << "channel " << ch << ": current rate " << r << " A/s beyond 10 V_supply/L = " << max_rate
+          << " A/s";
       return why.str();
     }
+  }
+  return {};
+}
+
+}  // namespace
+
+std::string PlantDdsService::validateCommand(const PlantModel& model, const msg::CoilCommand& c) {
+  std::string why = validateCurrents(model, c.current().data(), c.current_rate().data(), "");
+  if (!why.empty() || c.schedule().empty()) return why;
+  std::ostringstream w;
+  if (!(std::isfinite(c.schedule_period()) && c.schedule_period() > 0 && c.schedule_period() <= 0.1)) {
+    w << "schedule_period " << c.schedule_period() << " s not in (0, 0.1]";
+    return w.str();
+  }
+  if (!(std::isfinite(c.safe_ramp_time()) && c.safe_ramp_time() > 0 && c.safe_ramp_time() <= 1.0)) {
+    w << "safe_ramp_time " << c.safe_ramp_time() << " s not in (0, 1]";
+    return w.str();
+  }
+  for (std::size_t j = 0; j < c.schedule().size(); ++j) {
+    const msg::CoilSample& smp = c.schedule()[j];
+    why = validateCurrents(model, smp.current().data(), smp.current_rate().data(),
+                           ("schedule[" + std::to_string(j) + "] ").c_str());
+    if (!why.empty()) return why;
   }
   return {};
 }
@@ -193,26 +273,37 @@ void PlantDdsService::onCommand(const msg::CoilCommand& c) {
     p.rate[ch] = c.current_rate()[ch];
   }
   p.enabled = c.enabled();
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (queue_by_stamp_) {
-    queued_.emplace_back(c.header().stamp_ns(), p);  // applied at its own model instant
-    return;
+  if (!c.schedule().empty()) {
+    // Streamed command (docs/drive.md "Streamed output"): the amplifiers play it until the next one replaces it.
+    auto s = std::make_shared<drive::OutputSchedule>();
+    s->period = c.schedule_period();
+    s->count = static_cast<int>(std::min<std::size_t>(c.schedule().size(), drive::kMaxScheduleSamples));
+    for (int j = 0; j < s->count; ++j) {
+      drive::OutputFrame& f = s->samples[j];
+      f.count = PlantModel::kChannels;
+      for (int ch = 0; ch < PlantModel::kChannels; ++ch) {
+        f.value[ch] = c.schedule()[j].current()[ch];
+        f.rate[ch] = c.schedule()[j].current_rate()[ch];
+      }
+    }
+    p.schedule = std::move(s);
+    p.safe_ramp_time = c.safe_ramp_time();
   }
-  pending_ = p;  // latest sample wins
+  p.stamp_ns = c.header().stamp_ns();
+  std::lock_guard<std::mutex> lock(mutex_);
+  // Bounded: commands stamped far ahead of model time (a drive on another clock) must not pile up.
+  if (queued_.size() >= kMaxQueuedCommands) queued_.erase(queued_.begin());
+  queued_.emplace_back(c.header().stamp_ns(), std::move(p));  // applied at its own model instant
 }
 
-void PlantDdsService::applyPending() {
-  std::optional<PendingCommand> p;
-  std::optional<PendingMagnet> m;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    p.swap(pending_);
-    m.swap(pending_magnet_);
-  }
-  if (m) applyMagnet(*m);
-  if (!p) return;
-  // The command applies from the present model time: i_ref = current + rate (t - t_now), for <= 5 ms.
-  sim_.setCommand(p->current, p->rate, p->enabled);
+void PlantDdsService::applyCommand(const PendingCommand& p) {
+  // A schedule plays on the drive's time axis: sample 0 at the model instant of its stamp (commands are applied once
+  // model time reaches their stamps, so that instant is at most one step back). A plain command applies from the
+  // present model time: i_ref = current + rate (t - t_now) for <= 5 ms.
+  if (p.schedule)
+    sim_.setCommandSchedule(*p.schedule, p.safe_ramp_time, p.enabled, clock_.modelTime(p.stamp_ns));
+  else
+    sim_.setCommand(p.current, p.rate, p.enabled);
   node_.count("commands_applied");
 }
 
@@ -237,9 +328,7 @@ void PlantDdsService::applyQueued(int64_t stamp_ns) {
     queued_magnet_.erase(queued_magnet_.begin(), queued_magnet_.begin() + static_cast<std::ptrdiff_t>(used));
   }
   if (m) applyMagnet(*m);
-  if (!p) return;
-  sim_.setCommand(p->current, p->rate, p->enabled);
-  node_.count("commands_applied");
+  if (p) applyCommand(*p);
 }
 
 void PlantDdsService::publish() {
@@ -356,7 +445,7 @@ int PlantDdsService::run(const PlantRunOptions& options) {
   try {
     while (!dds::shutdown::requested()) {
       if (options.duration > 0 && sim_.time() >= options.duration - 0.5 * step) break;
-      applyPending();
+      applyQueued(clock_.stampNs(sim_.time() + 0.5 * step));  // every command stamped up to this step's start
       stepAndPublish(++tick, publish_every, false);
       if (!options.realtime) continue;
       deadline += step_ns;
@@ -402,12 +491,6 @@ int PlantDdsService::runLockstep(const PlantRunOptions& options) {
   const int quantum = std::max(1, static_cast<int>(std::lround(options.lockstep_quantum / step)));
   spdlog::info("plant: simulated clock (lock-step, a tick every {} ms = {} steps); waiting for [{}] before the first "
                "step", quantum * step * 1e3, quantum, wait);
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    queue_by_stamp_ = true;
-    queued_.reserve(256);
-    queued_magnet_.reserve(256);
-  }
   dds::SimClockMaster master(node_, dds::SimClockMaster::Options{options.lockstep_wait, options.lockstep_hold,
                                                                  options.lockstep_drop_after});
   node_.setState(dds::HealthState::kOk);

@@ -1,6 +1,7 @@
 #pragma once
 // DDS adapter of the plant simulator: the topics real amplifiers and a real swimmer would have.
-//   in : rotamag/coil/command        (stream) latest sample wins; invalid samples rejected and counted
+//   in : rotamag/coil/command        (stream) applied when model time reaches its stamp (the latest due wins; a streamed
+//                                    schedule plays on from there); invalid samples rejected and counted
 //        rotamag/magnet/command      (stream) the same, only with a commanded rotating_dipole (plant.yaml)
 //   out: rotamag/coil/state          (stream) at publish.state_rate
 //        rotamag/device/ground_truth (stream) one sample per device per publish tick and per camera frame instant
@@ -52,10 +53,12 @@ class PlantDdsService {
   int runLockstep(const PlantRunOptions& options);
 
   // Why a command is rejected ("" = valid): non-finite values, |current| above the channel's peak current,
-  // |rate| above ten times what the amplifier could slew into its coil (10 V_supply / L).
+  // |rate| above ten times what the amplifier could slew into its coil (10 V_supply / L); for a streamed command
+  // the same for every schedule sample, a schedule period in (0, 0.1] s, a safe ramp time in (0, 1] s.
   static std::string validateCommand(const PlantModel& model, const msg::CoilCommand& command);
   // Why a magnet command is rejected ("" = valid): non-finite values, an orientation that is not a unit quaternion
-  // (| |q| - 1 | > 1e-3). Motion limits are the actuator-motor drive's.
+  // (| |q| - 1 | > 1e-3), for a streamed command the same for every schedule sample, a schedule period in
+  // (0, 0.1] s and a safe speed > 0. Motion limits are the actuator-motor drive's.
   static std::string validateMagnetCommand(const msg::MagnetCommand& command);
 
  private:
@@ -63,7 +66,11 @@ class PlantDdsService {
     Vec3 current = Vec3::Zero();
     Vec3 rate = Vec3::Zero();
     bool enabled = false;
+    std::shared_ptr<const drive::OutputSchedule> schedule;  // streamed command (null: plain)
+    double safe_ramp_time = 0;
+    int64_t stamp_ns = 0;                                     // header stamp: where the schedule starts
   };
+  void applyCommand(const PendingCommand& p);
 
   struct PendingMagnet {
     Vec3 position = Vec3::Zero();
@@ -71,13 +78,16 @@ class PlantDdsService {
     double spin_angle = 0.0;
     double spin_rate = 0.0;
     bool enabled = false;
+    std::shared_ptr<const drive::OutputSchedule> schedule;  // streamed command (null: plain)
+    Vec3 safe_position = Vec3::Zero();
+    double safe_speed = 0.0;
+    int64_t stamp_ns = 0;
   };
 
   void onCommand(const msg::CoilCommand& command);  // DDS thread
   void onMagnetCommand(const msg::MagnetCommand& command);  // DDS thread
   void rejected(const char* what, uint64_t seq, const std::string& why);  // count, rate-limited report
   void applyMagnet(const PendingMagnet& m);
-  void applyPending();
   void applyQueued(int64_t stamp_ns);  // simulated clock: the latest queued command stamped at or before stamp_ns
   // One integration step to model tick `tick`, then its outputs: a camera frame at frame instants (awaited when
   // await_cameras), coil state and ground truth every publish_every ticks, ground truth with every frame.
@@ -103,11 +113,8 @@ class PlantDdsService {
   int magnet_publish_every_ = 1;  // steps per magnet-state sample
   uint32_t magnet_flags_ = 0;     // OR since the last magnet-state sample (integration thread)
 
-  std::mutex mutex_;                       // guards pending_ and the error rate limiter
-  std::optional<PendingCommand> pending_;
-  bool queue_by_stamp_ = false;                                // simulated clock
+  std::mutex mutex_;                       // guards the queues and the error rate limiter
   std::vector<std::pair<int64_t, PendingCommand>> queued_;     // (stamp, command) in arrival order
-  std::optional<PendingMagnet> pending_magnet_;
   std::vector<std::pair<int64_t, PendingMagnet>> queued_magnet_;
   bool magnet_rejected_ = false;                               // since the last magnet-state sample
   int64_t last_error_report_ns_ = 0;

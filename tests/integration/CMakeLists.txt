@@ -65,6 +65,17 @@ if(TARGET rotamag-localization)
   endforeach()
 endif()
 
+# Field continuity (issue 12, docs/drive.md "Streamed output"): the coil drive SIGSTOPped on the wall clock. Paced
+# stacks judged on physics: each runs alone on the machine (RUN_SERIAL), a starved loop is the machine's error.
+add_executable(integration_field_continuity field_continuity_test.cpp)
+target_link_libraries(integration_field_continuity PRIVATE rotamag_test_support GTest::gtest_main)
+add_dependencies(integration_field_continuity rotamag-plant-sim rotamag-coil-drive rotamag-field-planner)
+foreach(t FieldContinuity.ShortDriveStallsDoNotMoveTheHover FieldContinuity.PlainCommandsSinkDuringTheSameStalls
+          FieldContinuity.LongDriveStallGoesToZeroAndResumesCleanly)
+  rotamag_integration_test(integration_field_continuity ${t})
+  set_tests_properties(integration_field_continuity.${t} PROPERTIES RUN_SERIAL TRUE COST 1000)
+endforeach()
+
 # Process hygiene of the test support: data-sharing files of SIGKILLed services, services dying with the test.
 add_executable(integration_process_hygiene process_hygiene_test.cpp)
 target_link_libraries(integration_process_hygiene PRIVATE rotamag_test_support GTest::gtest_main)

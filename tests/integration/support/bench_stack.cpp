@@ -115,6 +115,7 @@ BenchStack::BenchStack(StackOptions options) : opt_(std::move(options)) {
 
   YAML::Node drive = YAML::LoadFile((config_dir / "drive.yaml").string());
   drive["watchdog_timeout"] = opt_.drive_watchdog_timeout;
+  if (opt_.drive_stream_horizon >= 0) drive["stream"]["horizon"] = opt_.drive_stream_horizon;
   drive["port"] = "sim";
   const std::string drive_yaml = scratch_ + "/drive.yaml";
   writeYaml(drive, drive_yaml);

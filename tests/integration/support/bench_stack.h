@@ -24,6 +24,7 @@ struct StackOptions {
   double plant_viscosity_scale = 1.0;    // plant's viscosity relative to the model the planner was calibrated on
   bool start_planner = true;
   double drive_watchdog_timeout = 0.5;   // [s]
+  double drive_stream_horizon = -1;      // [s] drive.yaml stream.horizon (0 = plain commands); < 0 = the shipped
   double field_magnitude = 0.008;        // [T] the planner's rotating-field magnitude
   bool start_localization = false;       // plant cameras + rotamag-localization (closed loop)
   double camera_frame_rate = 0;          // [frames/s]; 0 = the shipped rig's (deploy/config/cameras.yaml)

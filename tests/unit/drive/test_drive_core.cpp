@@ -492,12 +492,13 @@ TEST(DriveCore, RejectsABadConfigOrAllocator) {
   EXPECT_THROW((DriveCore<FakeSetpoint>({}, nine, port)), std::invalid_argument);
 }
 
-// The streamed-output seam exists but is off: no allocator streams and no port takes schedules by default.
+// Streamed output is opt-in: no allocator streams and no port takes schedules by default (the coil drive's
+// streaming is tested in test_streamed_output.cpp).
 TEST(DriveCore, StreamedOutputSeamIsOffByDefault) {
   FakeAllocator alloc;
   FakePort port;
   OutputSchedule s;
-  EXPECT_EQ(alloc.lookahead(0.0, 0.001, 10, s), 0);
+  EXPECT_EQ(alloc.lookahead(0.001, 10, s), 0);
   EXPECT_FALSE(port.acceptsSchedule());
   EXPECT_THROW(port.writeSchedule(s, true), std::logic_error);
 }

@@ -359,3 +359,57 @@ TEST(MagnetPlant, ConfigKeysCommandedFloorAndMagnetStateRate) {
 
 }  // namespace
 }  // namespace rotamag::plant
+
+namespace rotamag::plant {
+namespace {
+
+// A streamed magnet command (idl/magnet.idl MagnetCommand.schedule): played between samples; past its end the
+// magnet keeps spinning at the last rate (ch.4 eq 22: a spinning magnet pulls far less than a stopped one), holds
+// its orientation and moves to the safe position at the safe speed per axis, flagged stale.
+TEST(MagnetPlant, StreamedScheduleIsPlayedThenTheMagnetSpinsOnWhileRetracting) {
+  const Vec3 start(0.0, 0.0, 0.15);
+  const PlantModel model(magnetPlant(start, Quat::Identity(), true));
+  PlantSimulator sim(model);
+  const double period = 0.004, rate = 40.0, speed = 0.05;
+  const Vec3 p0(0.01, 0.0, 0.12), v(0.02, 0.0, 0.0), safe(0.0, 0.0, 0.28);
+  const Quat q(Eigen::AngleAxisd(0.3, Vec3::UnitZ()));
+  drive::OutputSchedule s;
+  s.period = period;
+  s.count = 31;  // 120 ms
+  for (int j = 0; j < s.count; ++j) {
+    drive::OutputFrame& f = s.samples[j];
+    f.count = 8;
+    const double t = j * period;
+    for (int i = 0; i < 3; ++i) {
+      f.value[i] = p0[i] + v[i] * t;
+      f.rate[i] = v[i];
+    }
+    const double qv[4] = {q.w(), q.x(), q.y(), q.z()};
+    for (int i = 0; i < 4; ++i) f.value[3 + i] = qv[i];
+    f.value[7] = 0.5 + rate * t;
+    f.rate[7] = rate;
+  }
+  const double t0 = sim.time();
+  sim.setMagnetSchedule(s, safe, speed, true);
+  while (sim.time() - t0 < 0.1) {
+    sim.step();
+    const double t = sim.time() - t0;
+    const MagnetSnapshot m = sim.magnet();
+    EXPECT_LT((m.state.position - (p0 + v * t)).norm(), 1e-12);
+    EXPECT_NEAR(m.state.spin_angle, 0.5 + rate * t, 1e-9);
+    EXPECT_FALSE(m.stale);
+  }
+  // 0.5 s past the end (t = 0.12 s): still spinning at 40 rad/s, heading to the safe point at 0.05 m/s per axis.
+  const Vec3 p_end = p0 + v * 0.12;
+  while (sim.time() - t0 < 0.62 - 1e-9) sim.step();
+  const MagnetSnapshot m = sim.magnet();
+  EXPECT_TRUE(m.stale);
+  EXPECT_NEAR(m.spin_rate, rate, 1e-12);
+  EXPECT_NEAR(m.state.spin_angle, 0.5 + rate * (sim.time() - t0), 1e-9);
+  EXPECT_NEAR(m.state.position.x(), 0.0, 1e-12) << "x reached its safe value (0.0124 m at 0.05 m/s)";
+  EXPECT_NEAR(m.state.position.z(), p_end.z() + speed * (sim.time() - t0 - 0.12), 1e-9);
+  EXPECT_LT(m.state.orientation.angularDistance(q), 1e-12);
+}
+
+}  // namespace
+}  // namespace rotamag::plant

@@ -8,6 +8,7 @@
 //
 // Const model / mutable data: an allocator holds its calibration by const reference (or value) and keeps only
 // the reference generator's state as mutable data. Every call below runs in the loop: no allocation.
+#include <algorithm>
 #include <string>
 
 #include "rotamag/drive_core/outputs.h"
@@ -49,13 +50,27 @@ class Allocator {
   // path formats no text in the steady state).
   virtual std::string grantDetail() const { return {}; }
 
-  // Streamed-output seam (not implemented; docs/decisions.md "One drive core"): fill `out` with the next
-  // samples from the present state *without* advancing it (step a copy of the reference generator).
-  // Returns the number of samples filled; 0 = this allocator does not stream.
-  virtual int lookahead(double /*start*/, double /*period*/, int /*count*/, OutputSchedule& /*out*/) const {
-    return 0;
-  }
+  // Streamed output (docs/drive.md "Streamed output"): fill `out` with the next `count` samples, `period` apart,
+  // from the present state *without* advancing it (step a copy of the reference generator; samples[0] is the
+  // present output). Returns the number of samples filled; 0 = this allocator does not stream.
+  virtual int lookahead(double /*period*/, int /*count*/, OutputSchedule& /*out*/) const { return 0; }
+  // A streamed schedule ran out while the drive was not scheduled: the port went to its safe output (`played`,
+  // what it is playing now) behind the allocator's back. Continue from there towards the present target, so
+  // the next output follows on from what the actuator does (no step back to the stale reference).
+  virtual void resumeFrom(const OutputFrame& /*played*/) { halt(); }
 };
+
+// Allocator::lookahead for an allocator whose mutable state is its own (copyable) members: steps a copy.
+template <class A>
+int lookaheadByCopy(const A& self, double period, int count, OutputSchedule& out) {
+  A copy(self);
+  count = std::clamp(count, 1, kMaxScheduleSamples);
+  copy.step(0.0, out.samples[0]);
+  for (int j = 1; j < count; ++j) copy.step(period, out.samples[j]);
+  out.period = period;
+  out.count = count;
+  return count;
+}
 
 // The typed half: validation and application of the drive's setpoint type (FieldSetpoint, a magnet setpoint).
 template <class Setpoint>

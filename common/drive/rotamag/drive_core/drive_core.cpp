@@ -48,6 +48,29 @@ DriveCoreBase::DriveCoreBase(const DriveCoreConfig& config, Allocator& allocator
   frame_.count = n;
   status_.outputs.count = n;
   measures_ = port_.canMeasure();
+  if (!(std::isfinite(config_.stream_horizon) && config_.stream_horizon >= 0))
+    throw std::invalid_argument("drive core: stream_horizon must be finite and >= 0");
+  if (config_.stream_horizon > 0) {
+    if (!(std::isfinite(config_.stream_period) && config_.stream_period > 0))
+      throw std::invalid_argument("drive core: stream_period must be finite and > 0");
+    const long count = std::lround(config_.stream_horizon / config_.stream_period) + 1;
+    if (count > kMaxScheduleSamples)
+      throw std::invalid_argument("drive core: stream_horizon / stream_period = " + std::to_string(count - 1) +
+                                  " samples (at most " + std::to_string(kMaxScheduleSamples - 1) + ")");
+    for (int i = 0; i < n; ++i) {
+      const SafeMotion& m = config_.safe_outputs.motion[i];
+      if (m.kind == SafeMotion::Kind::kRampToZero && !(std::isfinite(m.time) && m.time > 0))
+        throw std::invalid_argument("drive core: safe ramp time of output " + std::to_string(i) + " must be > 0");
+      if (m.kind == SafeMotion::Kind::kApproach &&
+          !(std::isfinite(m.speed) && m.speed > 0 && std::isfinite(m.target)))
+        throw std::invalid_argument("drive core: safe approach of output " + std::to_string(i) +
+                                    " needs a finite target and a speed > 0");
+    }
+    stream_count_ = static_cast<int>(count);
+    // Both must stream: a port that plays schedules and an allocator that can look ahead.
+    streaming_ = port_.acceptsSchedule() && allocator_.lookahead(config_.stream_period, 1, schedules_[0]) > 0;
+  }
+  status_.streaming = streaming_;
   events_.reserve(kMaxQueuedEvents);
   operator_enabled_ = config_.start_enabled;
   status_.mode = operator_enabled_ ? DriveMode::kIdle : DriveMode::kDisabled;
@@ -85,6 +108,7 @@ void DriveCoreBase::writeZero() {
   try {
     port_.zero();
     zero_written_ = true;
+    schedule_live_ = false;  // the port is at its zero, not playing a schedule
     status_.outputs.setZero();
     status_.output_enabled = false;
   } catch (const std::exception& e) {
@@ -208,11 +232,51 @@ void DriveCoreBase::requestShutdown() {
   if (status_.mode != DriveMode::kFault) setMode(DriveMode::kDisabled, "shutdown");
 }
 
+void DriveCoreBase::clampFrame(OutputFrame& f) const {
+  for (int i = 0; i < f.count; ++i) {
+    const OutputLimits& lim = limits_[i];
+    if (std::abs(f.value[i]) > lim.max_abs) {
+      f.value[i] = std::copysign(lim.max_abs, f.value[i]);
+      f.rate[i] = 0;
+    }
+    if (std::abs(f.rate[i]) > lim.max_abs_rate) f.rate[i] = std::copysign(lim.max_abs_rate, f.rate[i]);
+  }
+}
+
+void DriveCoreBase::stepAllocator(double dt) {
+  // Streaming, the port played the schedule through the whole gap: the reference must have advanced by exactly
+  // that much, in the schedule's own steps, so the next schedule starts where the port is.
+  if (streaming_) {
+    while (dt > 1.5 * config_.stream_period) {
+      allocator_.step(config_.stream_period, frame_);
+      dt -= config_.stream_period;
+    }
+  }
+  allocator_.step(dt, frame_);
+}
+
+void DriveCoreBase::streamExpired(double now, double gap) {
+  // The port went to its safe output behind the allocator's back: resume from what it plays now.
+  OutputFrame played;
+  playSchedule(schedules_[written_], config_.safe_outputs, now, played);
+  allocator_.resumeFrom(played);
+  schedule_live_ = false;
+  ++status_.stream_expirations;
+  event(DriveEvent::Kind::kStreamExpired, true,
+        "output stream ran out: no tick for " + num(gap) + " s (horizon " + num(config_.stream_horizon) +
+            " s); the output went to its safe state, resuming from it");
+}
+
 void DriveCoreBase::tick(double now) {
   double dt = have_tick_ ? now - last_tick_ : 0.0;
+  const double gap = std::max(dt, 0.0);
+  status_.longest_tick_gap = std::max(status_.longest_tick_gap, gap);
   have_tick_ = true;
   last_tick_ = now;
-  dt = std::clamp(dt, 0.0, kMaxTickDt);
+  // A streamed schedule covers a stall up to its horizon (the reference follows it exactly); frames only: a longer
+  // stall is stepped as kMaxTickDt (bounded jumps after a hiccup).
+  const bool expired = streaming_ && schedule_live_ && now > schedules_[written_].end();
+  dt = std::clamp(dt, 0.0, streaming_ && !expired ? std::max(kMaxTickDt, config_.stream_horizon) : kMaxTickDt);
   ++status_.ticks;
 
   // Heartbeat watchdog: a planner that stopped talking must not leave the output running.
@@ -230,7 +294,11 @@ void DriveCoreBase::tick(double now) {
     return;
   }
 
-  allocator_.step(dt, frame_);
+  stepAllocator(dt);
+  if (expired) {
+    streamExpired(now, gap);
+    allocator_.step(0.0, frame_);  // the output now, from the resumed state
+  }
   frame_.count = status_.outputs.count;
   if (!frame_.allFinite()) {
     int bad = 0;
@@ -276,7 +344,22 @@ void DriveCoreBase::tick(double now) {
     return;
   }
   try {
-    port_.write(frame_, true);
+    if (streaming_) {
+      // The next horizon of samples from the present state; samples[0] is this tick's (clamped) frame.
+      OutputSchedule& next = schedules_[1 - written_];
+      allocator_.lookahead(config_.stream_period, stream_count_, next);
+      next.start = now;
+      next.samples[0] = frame_;
+      for (int j = 1; j < next.count; ++j) {
+        next.samples[j].count = frame_.count;
+        clampFrame(next.samples[j]);
+      }
+      port_.writeSchedule(next, true);
+      written_ = 1 - written_;
+      schedule_live_ = true;
+    } else {
+      port_.write(frame_, true);
+    }
     zero_written_ = false;
     status_.outputs = frame_;
     status_.output_enabled = true;

@@ -21,6 +21,7 @@
 #include "rotamag/drive_core/allocator.h"
 #include "rotamag/drive_core/outputs.h"
 #include "rotamag/drive_core/port.h"
+#include "rotamag/drive_core/schedule_playback.h"
 
 namespace rotamag::drive {
 
@@ -29,7 +30,10 @@ const char* modeName(DriveMode m);
 
 struct DriveEvent {
   // kMeasurement: the port's read failed or read at the end of its input range (the output is unaffected).
-  enum class Kind { kRejected, kLimitChanged, kHardClamp, kWatchdog, kModeChanged, kPortError, kFault, kMeasurement };
+  // kStreamExpired: the streamed schedule ran out before the next tick (the drive was not scheduled for longer
+  // than the horizon): the port went to its safe output; the drive resumes from there.
+  enum class Kind { kRejected, kLimitChanged, kHardClamp, kWatchdog, kModeChanged, kPortError, kFault, kMeasurement,
+                    kStreamExpired };
   Kind kind;
   bool error;           // true: report on health as an error; false: informational
   std::string message;
@@ -45,6 +49,12 @@ struct DriveCoreConfig {
   double watchdog_timeout = 0.5;    // [s] no valid setpoint for this long while running -> ramp to zero
   double shutdown_ramp_time = 0.2;  // [s] requestShutdown(): at zero within this time
   bool start_enabled = true;        // false: start disabled, wait for control enable
+  // Streamed output (docs/drive.md "Streamed output"), used when the port acceptsSchedule() and the allocator
+  // streams: every tick writes the next stream_horizon seconds of samples, stream_period apart (the loop period),
+  // which the port plays on its own; past their end each output goes to safe_outputs. 0 = frames only.
+  double stream_horizon = 0;        // [s]
+  double stream_period = 1e-3;      // [s]
+  SafeOutputs safe_outputs;         // what the port plays past the schedule's end (per output)
 };
 
 struct CoreStatus {
@@ -61,6 +71,9 @@ struct CoreStatus {
   uint64_t hard_clamps = 0;         // ticks where the final per-output clamp acted (should stay 0)
   uint64_t port_errors = 0;         // failed writes / zeros
   uint64_t read_errors = 0;         // failed reads
+  bool streaming = false;           // the port plays streamed schedules (writeSchedule)
+  uint64_t stream_expirations = 0;  // ticks that found the last schedule run out (a stall beyond the horizon)
+  double longest_tick_gap = 0;      // [s] longest time between two ticks
   std::string last_error;
 };
 
@@ -90,6 +103,8 @@ class DriveCoreBase {
   const DriveCoreConfig& config() const { return config_; }
   const OutputLimits& outputLimits(int i) const { return limits_[i]; }
   bool measures() const { return measures_; }  // the port reads back (queried once, at construction)
+  bool streaming() const { return streaming_; }  // schedules are written (port and allocator stream, horizon > 0)
+  const OutputSchedule& lastSchedule() const { return schedules_[written_]; }  // valid when streaming
 
   // Events since the last call (rejections, limit changes, watchdog, faults ...), oldest first.
   void takeEvents(std::vector<DriveEvent>& out);
@@ -109,6 +124,9 @@ class DriveCoreBase {
   void fault(const std::string& why);
   void writeZero();
   void readPort(double now);
+  void stepAllocator(double dt);
+  void streamExpired(double now, double gap);
+  void clampFrame(OutputFrame& f) const;
 
   DriveCoreConfig config_;
   Allocator& allocator_;
@@ -126,6 +144,11 @@ class DriveCoreBase {
   double last_valid_setpoint_ = 0;
   bool read_failing_ = false;
   OutputFrame frame_;            // scratch: this tick's outputs
+  bool streaming_ = false;
+  int stream_count_ = 0;         // samples per schedule
+  std::array<OutputSchedule, 2> schedules_{};  // the one written last (written_) and the next (no copy per tick)
+  int written_ = 0;
+  bool schedule_live_ = false;   // schedules_[written_] is what the port is playing (not zeroed since)
   Measurement reading_;          // scratch: this tick's read
 
   CoreStatus status_;

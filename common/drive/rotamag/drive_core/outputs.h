@@ -50,16 +50,18 @@ struct Measurement {
   double time = 0;            // the drive's time of the read [s] (set by the core)
 };
 
-// Seam for streamed output (not implemented): the samples of the next `count` periods of `period` seconds
-// starting at `start`, computed from the present state without advancing it. A port that can play them ahead
-// of time (a buffered analog-output command, a motor controller's trajectory queue) keeps the field going
-// when the loop is not scheduled; see Allocator::lookahead and Port::acceptsSchedule.
-inline constexpr int kMaxScheduleSamples = 64;
+// Streamed output (docs/drive.md "Streamed output"): the samples of the next `count` periods of `period` seconds
+// starting at `start` (samples[0] is the present output), computed from the present state without advancing it.
+// A port that plays them ahead of time (the simulated amplifiers, a buffered analog-output command, a motor
+// controller's trajectory queue) keeps the output going when the loop is not scheduled; past the last sample it
+// goes to the safe motion of each output (schedule_playback.h). See Allocator::lookahead, Port::acceptsSchedule.
+inline constexpr int kMaxScheduleSamples = 256;
 struct OutputSchedule {
   double start = 0;   // [s] drive time of samples[0]
   double period = 0;  // [s]
   int count = 0;
   std::array<OutputFrame, kMaxScheduleSamples> samples{};
+  double end() const { return start + (count - 1) * period; }  // time of the last sample (the horizon)
 };
 
 }  // namespace rotamag::drive

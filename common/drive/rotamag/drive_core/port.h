@@ -30,8 +30,9 @@ class Port {
   // std::runtime_error on a device error (reported; the output is not faulted by a failed read).
   virtual bool read(Measurement& /*m*/) { return false; }
 
-  // Streamed-output seam (not implemented): a port that can play an OutputSchedule ahead of time would
-  // return true and take writeSchedule() in place of write().
+  // Streamed output (docs/drive.md "Streamed output"): a port that plays an OutputSchedule ahead of time returns
+  // true; the core then calls writeSchedule() in place of write() every tick (the newest schedule replaces the
+  // rest of the previous one), and the port plays it on its own, past its end going to its safe output.
   virtual bool acceptsSchedule() const { return false; }
   virtual void writeSchedule(const OutputSchedule& /*s*/, bool /*enabled*/) {
     throw std::logic_error("port " + name() + " does not take output schedules");

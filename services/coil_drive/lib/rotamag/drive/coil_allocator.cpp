@@ -41,6 +41,16 @@ void CoilAllocator::halt() {
   requested_magnitude_ = 0;
 }
 
+void CoilAllocator::resumeFrom(const OutputFrame& /*played*/) {
+  // Past the schedule the amplifiers ramp to exactly zero (SafeMotion kRampToZero); a resume inside that ramp
+  // finds them below the last sample, and the restart from zero is a step towards zero at most.
+  const bool ramping = synth_.rampingToZero();
+  const Vec3 target_axis = synth_.targetAxis();
+  const double target_omega = synth_.targetOmega(), target_magnitude = synth_.targetMagnitude();
+  synth_.reset(synth_.axis(), synth_.direction());
+  if (!ramping && target_magnitude > 0) synth_.setTarget(target_axis, target_omega, target_magnitude);
+}
+
 Grant CoilAllocator::apply(const FieldSetpoint& sp) {
   const Vec3 axis = sp.axis.normalized();
   // Throws on a request the allocator cannot take at all: the core rejects the setpoint, target unchanged.

@@ -32,6 +32,13 @@ class CoilAllocator : public SetpointAllocator<FieldSetpoint> {
   bool enables(const FieldSetpoint& sp) const override { return sp.enable; }
   Grant apply(const FieldSetpoint& sp) override;
   std::string grantDetail() const override;
+  // Streamed output: the synthesiser and the allocation stepped on a copy (docs/drive.md "Streamed output").
+  int lookahead(double period, int count, OutputSchedule& out) const override {
+    return lookaheadByCopy(*this, period, count, out);
+  }
+  // The amplifiers ramped to zero while the drive stalled: the field restarts from zero (axis and in-plane
+  // direction kept) and slews back to the target at the synthesiser's limits, as after a soft start.
+  void resumeFrom(const OutputFrame& played) override;
 
   const RotatingFieldSynthesizer& synthesizer() const { return synth_; }
   const FieldAllocator& allocator() const { return allocator_; }

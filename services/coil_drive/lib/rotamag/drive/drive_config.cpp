@@ -46,6 +46,12 @@ DriveCoreConfig DriveConfig::coreConfig() const {
   c.watchdog_timeout = watchdog_timeout;
   c.shutdown_ramp_time = shutdown_ramp_time;
   c.start_enabled = start_enabled;
+  c.stream_horizon = stream_horizon;
+  c.stream_period = 1.0 / rate_hz;
+  for (auto& m : c.safe_outputs.motion) {
+    m.kind = SafeMotion::Kind::kRampToZero;  // every channel ramps to 0 A (the coils' safe output)
+    m.time = safe_ramp_time;
+  }
   return c;
 }
 
@@ -65,6 +71,11 @@ void validate(const DriveConfig& c, const std::string& src) {
     check(std::isfinite(v) && v > 0, src, key, "must be finite and > 0 (got " + num(v) + ")");
   };
   positive(c.ramp_down_rate, "ramp_down_rate");
+  check(std::isfinite(c.stream_horizon) && c.stream_horizon >= 0 && c.stream_horizon * c.rate_hz <= 255.0 &&
+            (c.stream_horizon == 0 || c.stream_horizon * c.rate_hz >= 2.0),
+        src, "stream.horizon",
+        "must be 0 (off) or 2..255 loop periods (got " + num(c.stream_horizon) + " s at " + num(c.rate_hz) + " Hz)");
+  positive(c.safe_ramp_time, "stream.safe_ramp_time");
   positive(c.shutdown_ramp_time, "shutdown_ramp_time");
   positive(c.max_axis_rate, "max_axis_rate");
   positive(c.max_omega_accel, "max_omega_accel");
@@ -129,7 +140,7 @@ DriveConfig loadDriveConfig(const std::string& path) {
   r.onlyKeys(root, "",
              {"port", "rate_hz", "status_rate_hz", "state_rate_hz", "watchdog_timeout", "ramp_down_rate", "shutdown_ramp_time",
               "max_axis_rate", "max_omega_accel", "max_magnitude_rate", "max_phase_rate", "max_omega", "max_field",
-              "allocation_margin", "start_enabled", "axis_hold", "comedi"});
+              "allocation_margin", "start_enabled", "axis_hold", "stream", "comedi"});
   c.port = r.string(root, "", "port", c.port);
   c.rate_hz = r.number(root, "", "rate_hz", c.rate_hz);
   c.status_rate_hz = r.number(root, "", "status_rate_hz", c.status_rate_hz);
@@ -143,6 +154,12 @@ DriveConfig loadDriveConfig(const std::string& path) {
   c.max_phase_rate = r.number(root, "", "max_phase_rate", c.max_phase_rate);
   c.max_omega = r.number(root, "", "max_omega", c.max_omega);
   c.max_field = r.number(root, "", "max_field", c.max_field);
+  const YAML::Node st = root["stream"];
+  if (st.IsDefined() && !st.IsNull()) {
+    r.onlyKeys(st, "stream", {"horizon", "safe_ramp_time"});
+    c.stream_horizon = r.number(st, "stream", "horizon", c.stream_horizon);
+    c.safe_ramp_time = r.number(st, "stream", "safe_ramp_time", c.safe_ramp_time);
+  }
   c.allocation_margin = r.number(root, "", "allocation_margin", c.allocation_margin);
   c.start_enabled = r.boolean(root, "", "start_enabled", c.start_enabled);
   const YAML::Node ah = root["axis_hold"];

@@ -54,6 +54,11 @@ struct DriveConfig {
   double max_field = 0.012;          // [T] setpoints above are rejected
   double allocation_margin = 0.98;   // fraction of the current/voltage limits the allocator may use
   bool start_enabled = true;         // false: the drive waits for DriveControl enable
+  // Streamed output (docs/drive.md "Streamed output"), with a port that plays schedules (the sim port): every
+  // command carries the next stream_horizon of samples at the loop rate; past them the amplifiers ramp to 0 A
+  // over safe_ramp_time. stream_horizon 0 = plain commands.
+  double stream_horizon = 0.12;      // [s] a drive stall shorter than this changes nothing
+  double safe_ramp_time = 0.02;      // [s]
   ComediPortConfig comedi;
 
   DriveCoreConfig coreConfig() const;

@@ -1,5 +1,6 @@
 #include "rotamag/drive/recording_coil_port.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -25,6 +26,16 @@ void RecordingCoilPort::record(const Sample& s) {
 void RecordingCoilPort::writeCurrents(const Vec3& currents, const Vec3& rates, bool enabled) {
   record({currents, rates, enabled, false});
   ++writes_;
+}
+
+void RecordingCoilPort::writeSchedule(const OutputSchedule& s, bool enabled) {
+  const OutputFrame& f = s.samples[0];
+  writeCurrents(Vec3(f.value[0], f.value[1], f.value[2]), Vec3(f.rate[0], f.rate[1], f.rate[2]), enabled);
+  schedule_.start = s.start;  // only the samples in use (a benchmark times this port too)
+  schedule_.period = s.period;
+  schedule_.count = s.count;
+  std::copy(s.samples.begin(), s.samples.begin() + s.count, schedule_.samples.begin());
+  ++schedules_;
 }
 
 void RecordingCoilPort::zero() {

@@ -31,6 +31,13 @@ class RecordingCoilPort : public CoilPort {
     measured_out_of_range_ = out_of_range;
   }
   bool canMeasure() const override { return measuring_; }
+  // Streamed output (tests): once set, the port takes schedules (writeSchedule records samples[0] as the command
+  // and keeps the schedule). Call it before the drive is built: the drive asks acceptsSchedule() once.
+  void takeSchedules() { streaming_ = true; }
+  bool acceptsSchedule() const override { return streaming_; }
+  void writeSchedule(const OutputSchedule& s, bool enabled) override;
+  const OutputSchedule& lastSchedule() const { return schedule_; }
+  uint64_t schedules() const { return schedules_; }
   bool readCurrents(Vec3& currents, uint32_t& out_of_range) override;
   uint64_t reads() const { return reads_; }
   // Makes the next `n` reads throw std::runtime_error.
@@ -61,6 +68,9 @@ class RecordingCoilPort : public CoilPort {
   uint32_t measured_out_of_range_ = 0;
   uint64_t reads_ = 0;
   int fail_next_read_ = 0;
+  bool streaming_ = false;
+  OutputSchedule schedule_;
+  uint64_t schedules_ = 0;
 };
 
 }  // namespace rotamag::drive

@@ -176,6 +176,21 @@ void MotorAllocator::halt() {
   retracting_ = true;
 }
 
+void MotorAllocator::resumeFrom(const drive::OutputFrame& played) {
+  Vec3 p, v;
+  for (int i = 0; i < 3; ++i) {
+    p[i] = played.value[kOutPosition + i];
+    v[i] = played.rate[kOutPosition + i];
+  }
+  servo_.mutablePosition() = p;
+  servo_.mutableVelocity() = v;
+  const Quat q(played.value[kOutOrientation], played.value[kOutOrientation + 1], played.value[kOutOrientation + 2],
+               played.value[kOutOrientation + 3]);
+  if (std::abs(q.norm() - 1.0) < 0.1) q_ = q.normalized();
+  phi_ = played.value[kOutSpin];
+  omega_ = played.rate[kOutSpin];
+}
+
 bool MotorAllocator::atZero() const {
   return omega_ == 0 && servo_.velocity().isZero(0) && servo_.position() == config_.retract_position;
 }

@@ -73,6 +73,13 @@ class MotorAllocator : public drive::SetpointAllocator<MagnetSetpoint> {
   // own controller takes the jump to the retract point under its limits.
   void halt() override;
   bool atZero() const override;
+  // Streamed output: the pose servo, axis turn and spin stepped on a copy (docs/drive.md "Streamed output").
+  int lookahead(double period, int count, drive::OutputSchedule& out) const override {
+    return drive::lookaheadByCopy(*this, period, count, out);
+  }
+  // The schedule ran out while the drive stalled: the arm and motor went on with the safe motion (towards the
+  // retract point, spinning at the last rate); the reference continues from there (pose, velocity, spin).
+  void resumeFrom(const drive::OutputFrame& played) override;
 
   std::string validate(const MagnetSetpoint& sp) const override;
   bool enables(const MagnetSetpoint& sp) const override { return sp.enable; }

@@ -2,6 +2,8 @@
 // unknown keys, wrong types and out-of-range values are errors naming the file, line and key.
 #include "rotamag/motor_drive/motor_config.h"
 
+#include "rotamag/motor_drive/motor_allocator.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -38,6 +40,17 @@ drive::DriveCoreConfig MotorDriveConfig::coreConfig() const {
   c.watchdog_timeout = watchdog_timeout;
   c.shutdown_ramp_time = shutdown_ramp_time;
   c.start_enabled = start_enabled;
+  c.stream_horizon = stream_horizon;
+  c.stream_period = stream_period;
+  // Past the schedule: to the retract point (per axis at the arm's speed limit), orientation held, still spinning.
+  for (int i = 0; i < 3; ++i) {
+    drive::SafeMotion& m = c.safe_outputs.motion[kOutPosition + i];
+    m.kind = drive::SafeMotion::Kind::kApproach;
+    m.target = retract_position[i];
+    m.speed = max_speed;
+  }
+  for (int i = 0; i < 4; ++i) c.safe_outputs.motion[kOutOrientation + i].kind = drive::SafeMotion::Kind::kHold;
+  c.safe_outputs.motion[kOutSpin].kind = drive::SafeMotion::Kind::kContinueRate;
   return c;
 }
 
@@ -72,6 +85,16 @@ void validate(const MotorDriveConfig& c, const std::string& src) {
     check(std::isfinite(v) && v > 0, src, key, "must be finite and > 0 (got " + num(v) + ")");
   };
   positive(c.max_spin_rate, "limits.max_spin_rate");
+  positive(c.stream_period, "stream.period");
+  {
+    const double per_loop = c.stream_period * c.rate_hz;
+    check(std::abs(per_loop - std::round(per_loop)) < 1e-6 && std::round(per_loop) >= 1, src, "stream.period",
+          "must be a whole number of loop periods (got " + num(c.stream_period) + " s at " + num(c.rate_hz) + " Hz)");
+    check(std::isfinite(c.stream_horizon) && c.stream_horizon >= 0 && c.stream_horizon / c.stream_period <= 255.0 &&
+              (c.stream_horizon == 0 || c.stream_horizon / c.stream_period >= 2.0),
+          src, "stream.horizon",
+          "must be 0 (off) or 2..255 stream periods (got " + num(c.stream_horizon) + " s)");
+  }
   positive(c.max_spin_acceleration, "limits.max_spin_acceleration");
   positive(c.max_speed, "limits.max_speed");
   positive(c.max_acceleration, "limits.max_acceleration");
@@ -134,7 +157,7 @@ MotorDriveConfig loadMotorDriveConfig(const std::string& path) {
   if (!root.IsMap()) r.fail(root, "(top level)", "must be a map of keys");
   r.onlyKeys(root, "",
              {"port", "rate_hz", "status_rate_hz", "watchdog_timeout", "shutdown_ramp_time", "start_enabled", "magnet",
-              "limits", "workspace", "retract", "speed_law", "canopen"});
+              "limits", "workspace", "retract", "speed_law", "stream", "canopen"});
   c.port = r.string(root, "", "port", c.port);
   c.rate_hz = r.number(root, "", "rate_hz", c.rate_hz);
   c.status_rate_hz = r.number(root, "", "status_rate_hz", c.status_rate_hz);
@@ -172,6 +195,12 @@ MotorDriveConfig loadMotorDriveConfig(const std::string& path) {
     r.onlyKeys(n, "retract", {"position", "rotation_axis"});
     c.retract_position = r.vec3(n, "retract", "position", c.retract_position);
     c.initial_rotation_axis = r.vec3(n, "retract", "rotation_axis", c.initial_rotation_axis);
+  }
+  if (r.has(root, "stream")) {
+    const YAML::Node n = root["stream"];
+    r.onlyKeys(n, "stream", {"horizon", "period"});
+    c.stream_horizon = r.number(n, "stream", "horizon", c.stream_horizon);
+    c.stream_period = r.number(n, "stream", "period", c.stream_period);
   }
   if (r.has(root, "speed_law")) {
     const YAML::Node n = root["speed_law"];

@@ -40,6 +40,14 @@ struct MotorDriveConfig {
   Vec3 retract_position{0.0, 0.0, 0.28};
   Vec3 initial_rotation_axis = Vec3::UnitX();  // world spin axis at start (the holder's pose at the retract point)
 
+  // Streamed output (docs/drive.md "Streamed output"), with a port that plays schedules (the sim port): every
+  // command carries the next stream_horizon of samples, stream_period apart. Past them the magnet keeps spinning at
+  // the last rate (ch.4 eq 22: the mean force of a magnet spinning above step-out is a fraction of the static
+  // force, decaying ~1/omega), holds its orientation, and moves to retract_position at <= limits.max_speed per
+  // axis. stream_horizon 0 = plain commands.
+  double stream_horizon = 0.12;         // [s]
+  double stream_period = 0.004;         // [s] a multiple of the loop period
+
   // ch.5 law: direction from the magnet to the device (world), projected onto the spin plane. MagnetSetpoint
   // carries no device position; the device lies below the magnet by default.
   Vec3 law_device_direction = -Vec3::UnitZ();

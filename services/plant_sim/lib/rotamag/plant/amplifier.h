@@ -19,9 +19,11 @@ enum FaultFlag : uint32_t {
   kFaultCurrentLimit = 1u << 0,      // the commanded current exceeded the active limit and was clamped
   kFaultVoltageSaturation = 1u << 1, // the servo output hit the supply rail
   kFaultPeakTrip = 1u << 2,          // i^2 t budget spent: limit folded back to the continuous current
+  kFaultCommandExpired = 1u << 3,    // the streamed command schedule ran out: ramping to / at 0 A (a drive stall)
 };
 
-// Commands are extrapolated with their rate for at most this long, then held (a DAQ holds its last output).
+// Plain commands (no schedule) are extrapolated with their rate for at most this long, then held (a DAQ holds its
+// last output). A streamed schedule is played instead (PlantInputs::schedule, docs/drive.md "Streamed output").
 constexpr double kMaxCommandExtrapolation = 5e-3;  // [s]
 
 // Const model of one channel.

@@ -15,6 +15,8 @@ class ModelClock {
   // The pacing dropped lag_ns of lag: model time now runs that much later on the wall clock.
   void slip(int64_t lag_ns) { epoch_ns_ += lag_ns; }
   int64_t stampNs(double t) const { return epoch_ns_ + toNs(t); }
+  // The model instant of a stamp (the inverse of stampNs): where a streamed command's schedule starts.
+  double modelTime(int64_t stamp_ns) const { return static_cast<double>(stamp_ns - epoch_ns_) * 1e-9; }
   int64_t epochNs() const { return epoch_ns_; }
 
   static int64_t toNs(double seconds) { return static_cast<int64_t>(std::llround(seconds * 1e9)); }

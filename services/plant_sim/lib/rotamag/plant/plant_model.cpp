@@ -9,6 +9,16 @@ namespace rotamag::plant {
 
 MagnetSnapshot magnetAt(const MagnetInput& in, double t) {
   MagnetSnapshot m;
+  if (in.schedule && in.enabled) {
+    drive::OutputFrame f;
+    m.stale = drive::playSchedule(*in.schedule, in.safe, t, f) != drive::PlaybackPhase::kPlaying;
+    m.state.position = Vec3(f.value[0], f.value[1], f.value[2]);
+    const Quat q(f.value[3], f.value[4], f.value[5], f.value[6]);
+    m.state.orientation = q.norm() > 0.5 ? q.normalized() : in.orientation;
+    m.state.spin_angle = f.value[7];
+    m.spin_rate = f.rate[7];
+    return m;
+  }
   m.state.position = in.position;
   m.state.orientation = in.orientation;
   double age = t - in.t_sample;
@@ -19,6 +29,14 @@ MagnetSnapshot magnetAt(const MagnetInput& in, double t) {
   m.state.spin_angle = in.spin_angle + rate * age;  // interpolated between kHz commands (ch.4: omega_a)
   m.spin_rate = m.stale ? 0.0 : rate;
   return m;
+}
+
+drive::PlaybackPhase playCoilSchedule(const CoilSchedule& s, double t,
+                                      std::array<ChannelCommand, CoilSystem::kChannels>& out) {
+  drive::OutputFrame f;
+  const drive::PlaybackPhase phase = drive::playSchedule(s.schedule, s.safe, t, f);
+  for (int c = 0; c < CoilSystem::kChannels; ++c) out[c] = ChannelCommand{f.value[c], f.rate[c], t};
+  return phase;
 }
 
 PlantModel::PlantModel(PlantConfig config) : config_(std::move(config)) {
@@ -117,8 +135,14 @@ void PlantModel::absoluteTolerances(double* atol) const {
 void PlantModel::derivative(double t, const double* y, const PlantInputs& in, PlantWorkspace& ws,
                             double* ydot) const {
   // Amplifiers and coils (seed ch.2 sec.4.1): current servo into L di/dt = V - R i.
+  std::array<ChannelCommand, kChannels> played;
+  const std::array<ChannelCommand, kChannels>* command = &in.command;
+  if (in.schedule.active) {
+    playCoilSchedule(in.schedule, t, played);  // the streamed schedule at this very time
+    command = &played;
+  }
   for (int c = 0; c < kChannels; ++c) {
-    const ServoOutput so = servo(amplifiers_[c], in.command[c], in.enabled, in.current_limit[c], t, y[c]);
+    const ServoOutput so = servo(amplifiers_[c], (*command)[c], in.enabled, in.current_limit[c], t, y[c]);
     ws.servo[c] = so;
     ydot[c] = coilCurrentRate(amplifiers_[c], so.voltage, y[c]);
   }

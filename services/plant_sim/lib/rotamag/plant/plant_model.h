@@ -19,6 +19,7 @@
 
 #include "rotamag/config/coil_config.h"
 #include "rotamag/device/device_model.h"
+#include "rotamag/drive_core/schedule_playback.h"
 #include "rotamag/device/helical_swimmer.h"
 #include "rotamag/field/field_source.h"
 #include "rotamag/plant/amplifier.h"
@@ -38,13 +39,19 @@ struct MagnetInput {
   double t_sample = 0.0;                 // model time the command applies from [s]
   bool enabled = true;                   // false: held where it was, not spinning
   bool received = false;                 // a command has been applied
+  // Streamed command (docs/drive.md "Streamed output"): played from schedule->start = t_sample (outputs as in the
+  // motor drive: 0..2 position, 3..6 orientation w x y z, 7 spin angle); past its end `safe` (to the retract point,
+  // orientation held, spinning on at the last rate), flagged stale. Null: the plain command above.
+  std::shared_ptr<const drive::OutputSchedule> schedule;
+  drive::SafeOutputs safe;
 };
 
 // The commanded magnet's state at model time t (what the RHS and the magnet-state output use).
 struct MagnetSnapshot {
   field::DipoleState state;              // pose and spin angle at t
   double spin_rate = 0.0;                // [rad/s]: 0 when disabled or once the extrapolation is held
-  bool stale = false;                    // the last command is older than kMaxCommandExtrapolation (held)
+  bool stale = false;                    // the last command is older than kMaxCommandExtrapolation (held), or
+                                         // its schedule ran out (safe motion)
 };
 MagnetSnapshot magnetAt(const MagnetInput& in, double t);
 
@@ -55,9 +62,22 @@ enum MagnetFaultFlag : uint32_t {
   kMagnetCommandRejected = 1u << 2,  // a magnet command was rejected (non-finite, not a unit quaternion)
 };
 
+// The streamed coil command the amplifiers play (idl/coil.idl CoilCommand.schedule): samples from model time
+// schedule.start (when the command was applied), cubic Hermite between them; past the last sample every channel
+// ramps to 0 A over its safe ramp time (kFaultCommandExpired).
+struct CoilSchedule {
+  bool active = false;            // false: the plain command (ChannelCommand) applies
+  drive::OutputSchedule schedule;
+  drive::SafeOutputs safe;
+};
+// The references (current, rate) the schedule gives at time t, as commands of age 0; returns the phase.
+drive::PlaybackPhase playCoilSchedule(const CoilSchedule& s, double t,
+                                      std::array<ChannelCommand, CoilSystem::kChannels>& out);
+
 // Inputs held between integration steps.
 struct PlantInputs {
   std::array<ChannelCommand, CoilSystem::kChannels> command{};
+  CoilSchedule schedule;                                         // when active, replaces `command`
   bool enabled = true;                                           // false: currents commanded to zero
   std::array<double, CoilSystem::kChannels> current_limit{16.0, 16.0, 16.0};  // active i_ref limit [A] (i^2 t)
   MagnetInput magnet;                                            // used when the plant has a commanded magnet

@@ -6,6 +6,7 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
@@ -97,9 +98,62 @@ void PlantSimulator::reinit() {
   need_reinit_ = false;
 }
 
+namespace {
+
+// The amplifiers' references at time t under `in`, after the limits.
+std::array<double, CoilSystem::kChannels> references(const PlantModel& model, const PlantInputs& in, double t,
+                                                     const double* y) {
+  std::array<ChannelCommand, CoilSystem::kChannels> played;
+  const std::array<ChannelCommand, CoilSystem::kChannels>* command = &in.command;
+  if (in.schedule.active) {
+    playCoilSchedule(in.schedule, t, played);
+    command = &played;
+  }
+  std::array<double, CoilSystem::kChannels> r{};
+  for (int c = 0; c < CoilSystem::kChannels; ++c)
+    r[c] = servo(model.amplifier(c), (*command)[c], in.enabled, in.current_limit[c], t, y[c]).i_ref;
+  return r;
+}
+
+}  // namespace
+
+void PlantSimulator::setCommandSchedule(const drive::OutputSchedule& s, double safe_ramp_time, bool enabled,
+                                        double start) {
+  const double* y = N_VGetArrayPointer(cv_->y);
+  const auto before = references(model_, inputs_, t_, y);
+  CoilSchedule& cs = inputs_.schedule;
+  cs.schedule.period = s.period;
+  cs.schedule.count = s.count;
+  cs.schedule.start = std::isnan(start) ? t_ : std::min(start, t_);
+  std::copy(s.samples.begin(), s.samples.begin() + s.count, cs.schedule.samples.begin());
+  for (auto& m : cs.safe.motion) {
+    m.kind = drive::SafeMotion::Kind::kRampToZero;
+    m.time = safe_ramp_time;
+  }
+  cs.active = true;
+  inputs_.enabled = enabled;
+  const drive::OutputFrame& f = s.samples[0];
+  for (int c = 0; c < CoilSystem::kChannels; ++c) inputs_.command[c] = ChannelCommand{f.value[c], f.rate[c], t_};
+  const auto after = references(model_, inputs_, t_, y);
+  const double atol_i = model_.config().integration.atol_current;
+  for (int c = 0; c < CoilSystem::kChannels; ++c)
+    if (std::abs(after[c] - before[c]) > kReinitJump * atol_i) need_reinit_ = true;
+}
+
 void PlantSimulator::setCommand(const Vec3& current, const Vec3& current_rate, bool enabled) {
   // Reference just before and just after the change, at the present time.
   const double* y = N_VGetArrayPointer(cv_->y);
+  if (inputs_.schedule.active) {
+    // From a schedule to a plain command: compare against what the schedule plays now.
+    const auto before = references(model_, inputs_, t_, y);
+    inputs_.schedule.active = false;
+    inputs_.enabled = enabled;
+    for (int c = 0; c < CoilSystem::kChannels; ++c) inputs_.command[c] = ChannelCommand{current[c], current_rate[c], t_};
+    const auto after = references(model_, inputs_, t_, y);
+    for (int c = 0; c < CoilSystem::kChannels; ++c)
+      if (std::abs(after[c] - before[c]) > kReinitJump * model_.config().integration.atol_current) need_reinit_ = true;
+    return;
+  }
   PlantInputs next = inputs_;
   next.enabled = enabled;
   for (int c = 0; c < CoilSystem::kChannels; ++c) next.command[c] = ChannelCommand{current[c], current_rate[c], t_};
@@ -132,13 +186,50 @@ void PlantSimulator::setMagnetCommand(const Vec3& position, const Quat& orientat
     next.spin_angle = before.state.spin_angle;
     next.spin_rate = 0.0;
   }
+  applyMagnetInput(before, std::move(next));
+}
+
+void PlantSimulator::setMagnetSchedule(const drive::OutputSchedule& s, const Vec3& safe_position, double safe_speed,
+                                       bool enabled, double start) {
+  if (!hasCommandedMagnet()) return;
+  if (!enabled || s.count < 1) {
+    setMagnetCommand(Vec3::Zero(), Quat::Identity(), 0.0, 0.0, false);
+    return;
+  }
+  const MagnetSnapshot before = magnetAt(inputs_.magnet, t_);
+  auto sched = std::make_shared<drive::OutputSchedule>();
+  sched->start = std::isnan(start) ? t_ : std::min(start, t_);
+  sched->period = s.period;
+  sched->count = s.count;
+  std::copy(s.samples.begin(), s.samples.begin() + s.count, sched->samples.begin());
+  const drive::OutputFrame& f = s.samples[0];
+  MagnetInput next;
+  next.received = true;
+  next.t_sample = t_;
+  next.enabled = true;
+  next.position = Vec3(f.value[0], f.value[1], f.value[2]);
+  next.orientation = Quat(f.value[3], f.value[4], f.value[5], f.value[6]).normalized();
+  next.spin_angle = f.value[7];
+  next.spin_rate = f.rate[7];
+  for (int i = 0; i < 3; ++i) {
+    next.safe.motion[i].kind = drive::SafeMotion::Kind::kApproach;
+    next.safe.motion[i].target = safe_position[i];
+    next.safe.motion[i].speed = safe_speed;
+  }
+  for (int i = 3; i < 7; ++i) next.safe.motion[i].kind = drive::SafeMotion::Kind::kHold;
+  next.safe.motion[7].kind = drive::SafeMotion::Kind::kContinueRate;
+  next.schedule = std::move(sched);
+  applyMagnetInput(before, std::move(next));
+}
+
+void PlantSimulator::applyMagnetInput(const MagnetSnapshot& before, MagnetInput next) {
   const MagnetSnapshot after = magnetAt(next, t_);
   // The spin angle may be wrapped by the drive: only its value modulo 2 pi matters to the field.
   if (std::abs(std::remainder(after.state.spin_angle - before.state.spin_angle, 2.0 * kPi)) > kMagnetAngleJump ||
       (after.state.position - before.state.position).norm() > kMagnetPositionJump ||
       after.state.orientation.angularDistance(before.state.orientation) > kMagnetAngleJump)
     need_reinit_ = true;
-  inputs_.magnet = next;
+  inputs_.magnet = std::move(next);
 }
 
 Vec3 PlantSimulator::magnetMoment() const {
@@ -192,6 +283,11 @@ void PlantSimulator::evaluateOutputs() {
   for (int c = 0; c < CoilSystem::kChannels; ++c) {
     flags_now_ |= out_.servo[c].flags;
     if (thermal_[c].folded) flags_now_ |= kFaultPeakTrip;
+  }
+  if (inputs_.schedule.active && inputs_.enabled) {
+    std::array<ChannelCommand, CoilSystem::kChannels> played;
+    if (playCoilSchedule(inputs_.schedule, t_, played) != drive::PlaybackPhase::kPlaying)
+      flags_now_ |= kFaultCommandExpired;  // the drive's stream ran out: ramping to / at 0 A
   }
 }
 

@@ -5,6 +5,7 @@
 // i^2 t state of each amplifier, and the quaternion renormalisation (with CVodeReInit when it changes the state).
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -37,6 +38,12 @@ class PlantSimulator {
 
   // New coil command, applying from the current model time. A jump of the reference restarts CVODE.
   void setCommand(const Vec3& current, const Vec3& current_rate, bool enabled);
+  // New streamed command (docs/drive.md "Streamed output"): `s` (its own start is ignored) plays from model time
+  // `start` (the command's stamp; at most time(); NaN = time()), sample j at start + j s.period; past its end each
+  // channel ramps to 0 A over safe_ramp_time (> 0).
+  void setCommandSchedule(const drive::OutputSchedule& s, double safe_ramp_time, bool enabled,
+                          double start = std::numeric_limits<double>::quiet_NaN());
+  bool playingSchedule() const { return inputs_.schedule.active; }
 
   // New magnet command (only with a commanded rotating_dipole; otherwise ignored), applying from the current model
   // time: pose held, spin angle advancing at spin_rate (MagnetInput). enabled = false holds the magnet where it is
@@ -44,6 +51,11 @@ class PlantSimulator {
   // command) restarts CVODE.
   void setMagnetCommand(const Vec3& position, const Quat& orientation, double spin_angle, double spin_rate,
                         bool enabled);
+  // New streamed magnet command (docs/drive.md "Streamed output"): `s` (its start is ignored; outputs as in
+  // MagnetInput::schedule) plays from the current model time; past its end the magnet moves to safe_position at
+  // <= safe_speed per axis, orientation held, spinning on at the last rate. enabled = false as setMagnetCommand.
+  void setMagnetSchedule(const drive::OutputSchedule& s, const Vec3& safe_position, double safe_speed, bool enabled,
+                         double start = std::numeric_limits<double>::quiet_NaN());
   bool hasCommandedMagnet() const { return model_.commandedMagnet() != nullptr; }
   // The commanded magnet at time(): pose, spin angle and rate, staleness (configured pose before any command).
   MagnetSnapshot magnet() const { return magnetAt(inputs_.magnet, t_); }
@@ -78,6 +90,7 @@ class PlantSimulator {
 
   void reinit();
   void evaluateOutputs();
+  void applyMagnetInput(const MagnetSnapshot& before, MagnetInput next);  // restarts CVODE on a jump
 
   const PlantModel& model_;
   PlantInputs inputs_;
