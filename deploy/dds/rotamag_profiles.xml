@@ -296,8 +296,11 @@
     </data_reader>
 
     <!-- stream: best-effort, volatile, keep-last 1. kHz coil commands, 100 Hz state, poses.
-         Data-sharing AUTO: zero-copy between processes of this host when the type allows it (bounded, unkeyed);
-         the writer's pool gets 3 extra samples so a reader still reading the previous sample is not overrun. -->
+         Data-sharing OFF (the SHM transport carries it on this host): a data-sharing writer that is SIGKILLed while
+         it holds its segment's interprocess mutex makes every reader that locks it next throw
+         (boost interprocess_exception "owner died without unlocking") and terminate - a dead coil drive took the
+         plant with it 1 run in 4 once the drive streamed 121-sample commands (docs/decisions.md "No data-sharing").
+         A killed service must never take a peer with it; the copy costs microseconds at these sizes. -->
     <data_writer profile_name="rotamag.stream.writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
@@ -312,7 +315,7 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
@@ -330,7 +333,7 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
@@ -388,8 +391,8 @@
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
 
-    <!-- frame: best-effort, volatile, keep-last 2. Camera frames (up to 1.2 MB). Data-sharing AUTO (zero-copy on
-         this host; the bounded CameraFrame type allows it); otherwise SHM with its 8 MiB segment. -->
+    <!-- frame: best-effort, volatile, keep-last 2. Camera frames (up to 1.2 MB). Data-sharing OFF for the reason
+         given at `stream`: the SHM transport with its 8 MiB segment carries them (one copy more per frame). -->
     <data_writer profile_name="rotamag.frame.writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>2</depth></historyQos>
@@ -404,7 +407,7 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
@@ -422,7 +425,7 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>

@@ -76,11 +76,12 @@ foreach(t FieldContinuity.ShortDriveStallsDoNotMoveTheHover FieldContinuity.Plai
   set_tests_properties(integration_field_continuity.${t} PROPERTIES RUN_SERIAL TRUE COST 1000)
 endforeach()
 
-# Process hygiene of the test support: data-sharing files of SIGKILLed services, services dying with the test.
+# Process hygiene: data-sharing files of SIGKILLed services, a killed drive never kills the plant, services dying
+# with the test.
 add_executable(integration_process_hygiene process_hygiene_test.cpp)
 target_link_libraries(integration_process_hygiene PRIVATE rotamag_test_support GTest::gtest_main)
 add_dependencies(integration_process_hygiene rotamag-plant-sim rotamag-coil-drive)
-foreach(t ProcessHygiene.OnlyUnusedFilesOfTheKilledProcessAreRemoved ProcessHygiene.KilledServiceDataSharingFilesRemoved
+foreach(t ProcessHygiene.OnlyUnusedFilesOfTheKilledProcessAreRemoved ProcessHygiene.KilledDriveNeverTakesThePlantWithIt
           ProcessHygiene.ServiceDiesWithKilledTestProcess)
   rotamag_integration_test(integration_process_hygiene ${t})
 endforeach()

@@ -1,5 +1,6 @@
 // Process hygiene of the test support: a SIGKILLed service's Fast DDS data-sharing files are removed (only its
-// own, only once nobody maps them), and services die with a test process that is killed.
+// own, only once nobody maps them; kept for profiles that turn data-sharing on), a killed service never takes a
+// peer with it, and services die with a test process that is killed.
 #include <errno.h>
 #include <fcntl.h>
 #include <poll.h>
@@ -197,12 +198,26 @@ TEST(ProcessHygiene, OnlyUnusedFilesOfTheKilledProcessAreRemoved) {
   for (const auto& p : {shared, own, unmapped, other}) ::unlink(p.c_str());
 }
 
-// Real services on this test's domain: plant simulator and coil drive (the plant reads the drive's coil commands
-// by data-sharing, so it maps the drive's pool). SIGKILL the drive: its files go, the plant's stay.
-TEST(ProcessHygiene, KilledServiceDataSharingFilesRemoved) {
-  if (!cleanupCanDecide()) GTEST_SKIP() << "no file leases and some /proc/<pid>/maps unreadable: the cleanup keeps everything";
+// Every /dev/shm/fastrtps_* segment `pid` maps (SHM transport: a receiver maps the sender's segment).
+std::set<std::string> shmMappingsOf(pid_t pid) {
+  std::ifstream f("/proc/" + std::to_string(pid) + "/maps");
+  std::set<std::string> out;
+  std::string line;
+  while (std::getline(f, line)) {
+    const size_t at = line.find("/dev/shm/fastrtps_");
+    if (at != std::string::npos) out.insert(line.substr(at));
+  }
+  return out;
+}
 
-  const std::string scratch = scratchDir("process_hygiene_datasharing");
+// Real services on this test's domain: plant simulator and coil drive. The drive streams its coil commands (121
+// samples each, docs/drive.md) at 1 kHz and is SIGKILLed mid-stream, six times at random instants. With
+// data-sharing a writer killed while it held its segment's interprocess mutex made the plant's reader throw
+// ("owner died without unlocking") and the plant terminate (1 run in 4); the profiles keep every role off
+// data-sharing for that reason (docs/decisions.md "No data-sharing"). The plant must outlive every kill, and no
+// process of the pair maps a data-sharing file at all.
+TEST(ProcessHygiene, KilledDriveNeverTakesThePlantWithIt) {
+  const std::string scratch = scratchDir("process_hygiene_killed_drive");
   const fs::path config_dir = fs::path(sourceDir()) / "deploy" / "config";
   auto abs = [&](const std::string& p) { return (fs::path(p).is_relative() ? config_dir / p : fs::path(p)).string(); };
   YAML::Node plant = YAML::LoadFile((config_dir / "plant.yaml").string());
@@ -218,54 +233,34 @@ TEST(ProcessHygiene, KilledServiceDataSharingFilesRemoved) {
   const auto env = ddsEnvironment();
   const std::string bin = binDir();
   ServiceProcess p("plant", {bin + "/rotamag-plant-sim", "--config", scratch + "/plant.yaml"}, env, scratch + "/plant.log");
-  ServiceProcess d("drive",
-                   {bin + "/rotamag-coil-drive", "--config", scratch + "/drive.yaml", "--coils",
-                    (config_dir / "coils.yaml").string()},
-                   env, scratch + "/drive.log");
+  ASSERT_TRUE(waitUntil([&] { return !shmMappingsOf(p.pid()).empty(); }, 30s)) << p.logTail();
 
-  // Both up, and the plant maps one of the drive's own files (matched by data-sharing).
-  std::set<std::string> own_d, own_p;
-  const bool matched = waitUntil(
-      [&] {
-        own_d = datasharing::ownMappedFiles(d.pid());
-        own_p = datasharing::ownMappedFiles(p.pid());
-        if (own_d.empty() || own_p.empty()) return false;
-        for (const auto& m : mappingsOf(p.pid()))
-          if (own_d.count(m)) return true;
-        return false;
-      },
-      30s);
-  ASSERT_TRUE(matched) << "drive " << own_d.size() << " own files, plant " << own_p.size() << "\n"
-                       << d.logTail() << "\n" << p.logTail();
-
-  // The naming rule against reality: on this domain only these two participants exist, so every data-sharing
-  // file either maps is named after one of the two PIDs (bytes 4-5 of the GUID prefix, LE).
-  for (pid_t who : {d.pid(), p.pid()})
-    for (const auto& m : mappingsOf(who))
-      EXPECT_TRUE(datasharing::namedForPid(m, d.pid()) || datasharing::namedForPid(m, p.pid())) << m;
-  for (const auto& f : own_d) EXPECT_FALSE(own_p.count(f)) << f;
-
-  d.kill9();
-  // Nothing the plant maps was unlinked under it (an unlinked mapped file shows as "(deleted)").
-  EXPECT_FALSE(anyDeleted(mappingsOf(p.pid())));
-  size_t kept_at_kill = 0;
-  for (const auto& f : own_d) kept_at_kill += exists(f);
-  std::printf("drive pid %d: %zu own data-sharing files, %zu kept at the kill (still mapped by the plant)\n",
-              static_cast<int>(d.pid()), own_d.size(), kept_at_kill);
-
-  // The plant drops the dead drive after its lease (3 s) and unmaps; the deferred sweep then removes the rest.
-  const bool all_gone = waitUntil(
-      [&] {
-        datasharing::sweepDeferred();
-        for (const auto& f : own_d)
-          if (exists(f)) return false;
-        return true;
-      },
-      20s);
-  EXPECT_TRUE(all_gone) << p.logTail();
-  EXPECT_TRUE(p.running());
-  for (const auto& f : own_p) EXPECT_TRUE(exists(f)) << "a live participant's file was removed: " << f;
-  EXPECT_FALSE(anyDeleted(mappingsOf(p.pid())));
+  std::srand(static_cast<unsigned>(::getpid()));
+  for (int round = 0; round < 6; ++round) {
+    const std::set<std::string> before = shmMappingsOf(p.pid());
+    ServiceProcess d("drive",
+                     {bin + "/rotamag-coil-drive", "--config", scratch + "/drive.yaml", "--coils",
+                      (config_dir / "coils.yaml").string()},
+                     env, scratch + "/drive_" + std::to_string(round) + ".log");
+    // The plant has mapped the drive's SHM segment: the drive's samples reach it.
+    const bool reached = waitUntil(
+        [&] {
+          for (const auto& m : shmMappingsOf(p.pid()))
+            if (!before.count(m)) return true;
+          return false;
+        },
+        30s);
+    ASSERT_TRUE(reached) << "round " << round << "\n" << d.logTail() << "\n" << p.logTail();
+    std::this_thread::sleep_for(std::chrono::milliseconds(300 + std::rand() % 700));  // mid-stream, any phase
+    EXPECT_TRUE(mappingsOf(d.pid()).empty()) << "the drive maps a data-sharing file: " << *mappingsOf(d.pid()).begin();
+    EXPECT_TRUE(mappingsOf(p.pid()).empty()) << "the plant maps a data-sharing file: " << *mappingsOf(p.pid()).begin();
+    d.kill9();
+    std::this_thread::sleep_for(200ms);
+    ASSERT_TRUE(p.running()) << "the plant died with the drive in round " << round << "\n" << p.logTail();
+  }
+  // Still serving after the dead drives' leases (3 s) ran out.
+  std::this_thread::sleep_for(3500ms);
+  EXPECT_TRUE(p.running()) << p.logTail();
   EXPECT_EQ(p.stop(), 0) << p.logTail();
 }
 

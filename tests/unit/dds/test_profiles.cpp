@@ -160,9 +160,9 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         RoleQos{"command", fdds::RELIABLE_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 16, 16, fdds::OFF},
         RoleQos{"setpoint", fdds::RELIABLE_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 4, 4, fdds::OFF},
-        RoleQos{"stream", fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 1, 1, fdds::AUTO},
+        RoleQos{"stream", fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 1, 1, fdds::OFF},
         RoleQos{"state", fdds::RELIABLE_RELIABILITY_QOS, fdds::TRANSIENT_LOCAL_DURABILITY_QOS, 1, 32, fdds::OFF},
-        RoleQos{"frame", fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 2, 2, fdds::AUTO}),
+        RoleQos{"frame", fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 2, 2, fdds::OFF}),
     [](const ::testing::TestParamInfo<RoleQos>& i) { return std::string(i.param.role); });
 
 }  // namespace
