@@ -35,7 +35,7 @@ using rotamag::drive::PeriodicLoop;
 using rotamag::drive::modeName;
 using rotamag::drive::tryRealtime;
 
-constexpr int kFinalZeroRepeats = 5;         // the last word, 20 ms apart
+constexpr int kFinalZeroRepeats = 25;        // the last word, 20 ms apart (500 ms)
 constexpr double kShutdownGrace = 1.0;       // [s] beyond shutdown_ramp_time: hard stop of the loop
 constexpr double kRejectReportPeriod = 0.2;  // [s] at most this often a rejection goes to health as an error
 constexpr double kStatsLogPeriod = 10.0;     // [s]
@@ -240,8 +240,10 @@ int run(int argc, char** argv) {
   }
 
   // Whatever happened above, the last word to the motor is the safe state (retract point, no spin).
-  // Repeated a few times over 100 ms: a best-effort keep-last reader that is behind (streamed commands are kB)
-  // must still get it before this writer goes away.
+  // Repeated over 500 ms: a best-effort reader that is behind (the SHM transport hands it every sample in order;
+  // streamed commands are kB) must still get it before this writer goes away. 5 repeats over 100 ms were all lost
+  // 1 run in 5 on a loaded machine (MotorDriveProcess.FollowsSetpointsAndRetractsWhenTheStreamStops); 25 over
+  // 500 ms: 10 of 10.
   try {
     for (int k = 0; k < kFinalZeroRepeats; ++k) {
       port->zero();

@@ -24,6 +24,8 @@ using namespace std::chrono_literals;
 
 namespace {
 
+// Every command the drive wrote, without its schedule: the test's reader must keep up with the 1 kHz stream
+// (a slow SHM reader falls behind and the transport drops what does not fit in its port queue).
 struct CommandLog {
   std::mutex mutex;
   std::vector<msg::MagnetCommand> samples;
@@ -31,6 +33,17 @@ struct CommandLog {
     std::lock_guard<std::mutex> lock(mutex);
     if (samples.empty()) return std::nullopt;
     return samples.back();
+  }
+  void add(const msg::MagnetCommand& c) {
+    msg::MagnetCommand slim;
+    slim.header(c.header());
+    slim.position(c.position());
+    slim.orientation(c.orientation());
+    slim.spin_angle(c.spin_angle());
+    slim.spin_rate(c.spin_rate());
+    slim.enabled(c.enabled());
+    std::lock_guard<std::mutex> lock(mutex);
+    samples.push_back(std::move(slim));
   }
   size_t size() {
     std::lock_guard<std::mutex> lock(mutex);
@@ -60,8 +73,7 @@ TEST(MotorDriveProcess, FollowsSetpointsAndRetractsWhenTheStreamStops) {
   CommandLog log;
   auto commands = node->makeReader<msg::MagnetCommandPubSubType>(
       rdds::topic::kMagnetCommand, "stream", [&log](const msg::MagnetCommand& c, const auto&) {
-        std::lock_guard<std::mutex> lock(log.mutex);
-        log.samples.push_back(c);
+        log.add(c);
       });
   auto status = node->makeReader<msg::MagnetDriveStatusPubSubType>(rdds::topic::kMagnetDriveStatus, "stream");
 
@@ -158,10 +170,24 @@ TEST(MotorDriveProcess, FollowsSetpointsAndRetractsWhenTheStreamStops) {
 
   // SIGTERM: already safe, so the shutdown completes at once and the last word is the safe state, disabled.
   EXPECT_EQ(drive.stop(), 0) << drive.logTail();
-  std::this_thread::sleep_for(200ms);
-  c = log.latest();
+  // Bounded wait: this test's reader keeps every 1 kHz command (MBs; the vector's growth stalls it now and then),
+  // so it may still be working through the backlog when the drive has gone.
+  const double stopped = seconds();
+  while (seconds() - stopped < 5.0) {
+    c = log.latest();
+    if (c && !c->enabled()) break;
+    std::this_thread::sleep_for(20ms);
+  }
   ASSERT_TRUE(c.has_value());
-  EXPECT_FALSE(c->enabled());
+  EXPECT_FALSE(c->enabled()) << [&] {
+    std::lock_guard<std::mutex> lock(log.mutex);
+    std::string tail;
+    for (size_t i = log.samples.size() > 8 ? log.samples.size() - 8 : 0; i < log.samples.size(); ++i)
+      tail += "seq " + std::to_string(log.samples[i].header().seq()) + " stamp " +
+              std::to_string(log.samples[i].header().stamp_ns()) + " enabled " +
+              std::to_string(log.samples[i].enabled()) + "\n";
+    return tail;
+  }() << drive.logTail(600);
   EXPECT_LT((pos(*c) - retract).norm(), 1e-12);
   commands.reset();
   status.reset();

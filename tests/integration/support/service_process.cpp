@@ -260,6 +260,9 @@ ServiceProcess::ServiceProcess(std::string name, std::vector<std::string> argv, 
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (::getppid() != parent) _exit(127);
     setpgid(0, 0);
+    sigset_t none;  // a test that called shutdown::install() blocks SIGTERM/SIGINT; the service must not inherit it
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, nullptr);
     int fd = open(log_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (fd >= 0) {
       dup2(fd, STDOUT_FILENO);

@@ -27,6 +27,7 @@
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <spdlog/spdlog.h>
 
+#include "rotamag/dds/topic_timing.h"
 #include "rotamag/msg/health.h"
 #include "rotamag/msg/healthPubSubTypes.h"
 
@@ -43,6 +44,7 @@ constexpr std::size_t kCounterNameBound = 48;   // string<48>
 constexpr std::size_t kServiceBound = 48;       // string<48>
 constexpr std::size_t kLastErrorBound = 256;    // string<256>
 constexpr auto kHealthPeriod = std::chrono::seconds(1);
+constexpr auto kLastWordLinger = std::chrono::milliseconds(100);
 
 const char* envOrNull(const char* name) {
   const char* v = std::getenv(name);
@@ -58,6 +60,11 @@ void checkRole(const std::string& role) {
 }
 
 std::string bounded(const std::string& s, std::size_t bound) { return s.size() <= bound ? s : s.substr(0, bound); }
+
+eprosima::fastrtps::Duration_t durationOf(std::chrono::nanoseconds d) {
+  const int64_t ns = d.count();
+  return eprosima::fastrtps::Duration_t(static_cast<int32_t>(ns / 1000000000), static_cast<uint32_t>(ns % 1000000000));
+}
 
 // Loads each profiles file once per process (Fast DDS keeps the parsed profiles globally).
 void loadProfilesOnce(const std::string& file) {
@@ -243,6 +250,15 @@ void Node::teardown() {
     impl_->health_dw->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 200000000));
     impl_->health_writer.reset();
   }
+  // The last word of a service (a drive's final zero command) reaches its readers: a best-effort sample over SHM
+  // lives in the writer's buffers, which deleting the writer frees - before a reader on a busy machine has taken
+  // it, the sample is gone (seen once in the suite: a motor drive's final disabled command, after data-sharing was
+  // turned off). Linger until kLastWordLinger has passed since the newest write.
+  const int64_t last = last_write_steady_ns_.load();
+  if (last > 0) {
+    const auto since = std::chrono::steady_clock::now().time_since_epoch() - std::chrono::nanoseconds(last);
+    if (since < kLastWordLinger) std::this_thread::sleep_for(kLastWordLinger - since);
+  }
   std::vector<std::shared_ptr<detail::EndpointLink>> links;
   {
     std::lock_guard<std::mutex> lock(impl_->entities_mutex);
@@ -293,7 +309,18 @@ fdds::DataWriter* Node::createWriter(fdds::Topic* t, const std::string& role) {
   checkRole(role);
   const bool lossy = role == "stream" || role == "frame";
   const std::string profile = "rotamag." + role + (lockstep_ && lossy ? ".lockstep" : "") + ".writer";
-  fdds::DataWriter* w = impl_->publisher->create_datawriter_with_profile(t, profile, nullptr, fdds::StatusMask::none());
+  fdds::DataWriterQos qos;
+  if (impl_->publisher->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("DataWriter profile '" + profile + "' is missing from " + profilesFile());
+  }
+  // Offered always, on either clock (rotamag/dds/topic_timing.h: the RxO rule).
+  const TopicTiming timing = topicTiming(t->get_name());
+  if (timing.deadline.count() > 0) qos.deadline().period = durationOf(timing.deadline);
+  if (timing.liveliness_lease.count() > 0) {
+    qos.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+    qos.liveliness().lease_duration = durationOf(timing.liveliness_lease);
+  }
+  fdds::DataWriter* w = impl_->publisher->create_datawriter(t, qos, nullptr, fdds::StatusMask::none());
   if (w == nullptr) {
     throw std::runtime_error("cannot create DataWriter on '" + t->get_name() + "' with profile '" + profile +
                              "' (missing from " + profilesFile() + " or inconsistent QoS)");
@@ -305,8 +332,23 @@ fdds::DataReader* Node::createReader(fdds::Topic* t, const std::string& role, fd
   checkRole(role);
   const bool lossy = role == "stream" || role == "frame";
   const std::string profile = "rotamag." + role + (lockstep_ && lossy ? ".lockstep" : "") + ".reader";
-  fdds::DataReader* r =
-      impl_->subscriber->create_datareader_with_profile(t, profile, l, fdds::StatusMask::data_available());
+  fdds::DataReaderQos qos;
+  if (impl_->subscriber->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("DataReader profile '" + profile + "' is missing from " + profilesFile());
+  }
+  fdds::StatusMask mask = fdds::StatusMask::data_available() << fdds::StatusMask::requested_incompatible_qos();
+  // Requested on the wall clock only: lock-step peers pause by design (rotamag/dds/topic_timing.h).
+  const TopicTiming timing = topicTiming(t->get_name());
+  if (!lockstep_ && timing.deadline.count() > 0) {
+    qos.deadline().period = durationOf(timing.deadline);
+    mask << fdds::StatusMask::requested_deadline_missed();
+  }
+  if (!lockstep_ && timing.liveliness_lease.count() > 0) {
+    qos.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+    qos.liveliness().lease_duration = durationOf(timing.liveliness_lease);
+    mask << fdds::StatusMask::liveliness_changed();
+  }
+  fdds::DataReader* r = impl_->subscriber->create_datareader(t, qos, l, mask);
   if (r == nullptr) {
     throw std::runtime_error("cannot create DataReader on '" + t->get_name() + "' with profile '" + profile +
                              "' (missing from " + profilesFile() + " or inconsistent QoS)");

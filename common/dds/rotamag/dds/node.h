@@ -8,7 +8,9 @@
 //   setpoint  reliable, volatile, keep-last 4           field / magnet setpoints
 //   stream    best-effort, volatile, keep-last 1        kHz coil commands, 100 Hz state, poses
 //   state     reliable, transient-local, keep-last 1    calibration, health, latched status
-//   frame     best-effort, volatile, keep-last 2        camera frames (data-sharing, large SHM segment)
+//   frame     best-effort, volatile, keep-last 2        camera frames (large SHM segment)
+// No role uses data-sharing (docs/decisions.md "No data-sharing"). Setpoint, pose and drive-status topics add a
+// deadline or a liveliness lease (rotamag/dds/topic_timing.h); readers count their silences on health.
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -211,6 +213,7 @@ class Node {
   int domain_ = 0;
   bool lockstep_ = false;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  std::atomic<int64_t> last_write_steady_ns_{0};  // steady clock of the newest write of any Writer (teardown linger)
 
   eprosima::fastdds::dds::Topic* topicFor(const std::string& name, eprosima::fastdds::dds::TypeSupport type);
   eprosima::fastdds::dds::DataWriter* createWriter(eprosima::fastdds::dds::Topic* t, const std::string& role);

@@ -3,6 +3,9 @@
 #include <stdexcept>
 #include <thread>
 
+#include <fastdds/dds/core/status/DeadlineMissedStatus.hpp>
+#include <fastdds/dds/core/status/IncompatibleQosStatus.hpp>
+#include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <spdlog/spdlog.h>
@@ -39,6 +42,9 @@ bool Writer<T>::write(T& sample) {
   }
   written_.fetch_add(1);
   count_->n.fetch_add(1);
+  node_->last_write_steady_ns_.store(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count(),
+      std::memory_order_relaxed);
   return true;
 }
 
@@ -84,6 +90,39 @@ class Reader<T>::Listener : public eprosima::fastdds::dds::DataReaderListener {
       owner_->deliver(sample_, info);
       owner_->count_->n.fetch_add(1);  // processed: what the lock-step waits for
       if (owner_->count_->counted) node_->notifyProcessed();
+      flowing_.store(true);
+    }
+  }
+
+  // The stream fell silent for a deadline (rotamag/dds/topic_timing.h): counted once per silence, so an idle
+  // planner is one count, not one per period.
+  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader* reader,
+                                    const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) override {
+    if (!flowing_.exchange(false)) return;
+    const std::string topic = reader->get_topicdescription()->get_name();
+    node_->count("deadline_missed:" + topic);
+    spdlog::warn("[{}] '{}' silent for longer than its deadline", node_->serviceName(), topic);
+  }
+
+  // A peer's QoS cannot match this reader's (e.g. an outside writer without the topic's deadline): say so, it is
+  // otherwise silent.
+  void on_requested_incompatible_qos(eprosima::fastdds::dds::DataReader* reader,
+                                     const eprosima::fastdds::dds::RequestedIncompatibleQosStatus& status) override {
+    const std::string topic = reader->get_topicdescription()->get_name();
+    node_->count("incompatible_qos:" + topic);
+    spdlog::warn("[{}] a writer of '{}' does not match: incompatible QoS (policy id {})", node_->serviceName(), topic,
+                 status.last_policy_id);
+  }
+
+  void on_liveliness_changed(eprosima::fastdds::dds::DataReader* reader,
+                             const eprosima::fastdds::dds::LivelinessChangedStatus& status) override {
+    const std::string topic = reader->get_topicdescription()->get_name();
+    if (status.not_alive_count_change > 0) {
+      node_->count("liveliness_lost:" + topic);
+      spdlog::warn("[{}] a writer of '{}' lost its liveliness ({} alive, {} not alive)", node_->serviceName(), topic,
+                   status.alive_count, status.not_alive_count);
+    } else if (status.alive_count_change > 0 && status.not_alive_count_change < 0) {
+      spdlog::info("[{}] a writer of '{}' is alive again", node_->serviceName(), topic);
     }
   }
 
@@ -91,6 +130,7 @@ class Reader<T>::Listener : public eprosima::fastdds::dds::DataReaderListener {
   Reader<T>* owner_;
   Node* node_;  // valid while the DataReader exists: the Node deletes its readers before it dies
   T sample_;
+  std::atomic<bool> flowing_{false};
 };
 
 template <class T>

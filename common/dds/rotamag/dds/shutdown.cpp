@@ -1,8 +1,14 @@
-// SIGINT/SIGTERM -> orderly shutdown. The signal handler only does async-signal-safe things (store to a
-// lock-free atomic, write(2) one byte to a self-pipe); a helper thread turns the byte into a condition-variable
-// notification so waitFor() wakes at once. A second signal while shutting down restores the default action and
-// re-raises it (a stuck service can still be stopped with a second Ctrl-C).
+// SIGINT/SIGTERM -> orderly shutdown. install() blocks both signals in the calling thread (main, before any
+// Fast DDS thread exists), so every thread created later has them blocked too and one thread takes them
+// synchronously with sigwait(): a signal never interrupts a Fast DDS thread in the middle of a shared-memory
+// transport call (seen: a SIGTERMed motor drive whose SHM sends to a reader all failed from the signal on, so its
+// final safe command never arrived). A thread that existed before install() still has the async-signal-safe
+// handler (store to a lock-free atomic, write(2) one byte to a self-pipe); a helper thread turns the byte into a
+// condition-variable notification so waitFor() wakes at once. A second signal while shutting down restores the
+// default action and re-raises it (a stuck service can still be stopped with a second Ctrl-C). Children a
+// service starts must reset their signal mask before exec (the bench launcher's child_process does).
 #include <fcntl.h>
+#include <pthread.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -71,6 +77,28 @@ void install() {
     }
     fcntl(g_pipe[1], F_SETFL, fcntl(g_pipe[1], F_GETFL) | O_NONBLOCK);  // the handler must never block
     std::thread(watcher).detach();
+    sigset_t stop_signals;
+    sigemptyset(&stop_signals);
+    sigaddset(&stop_signals, SIGINT);
+    sigaddset(&stop_signals, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);  // this thread and every thread it creates from now on
+    std::thread([stop_signals] {
+      for (;;) {
+        int sig = 0;
+        if (sigwait(&stop_signals, &sig) != 0) continue;
+        if (g_requested.load()) {
+          // Second signal: the default action, now (unblocked in this thread, raised at this thread).
+          signal(sig, SIG_DFL);
+          sigset_t one;
+          sigemptyset(&one);
+          sigaddset(&one, sig);
+          pthread_sigmask(SIG_UNBLOCK, &one, nullptr);
+          raise(sig);
+          return;
+        }
+        onSignal(sig);
+      }
+    }).detach();
     struct sigaction sa {};
     sa.sa_handler = onSignal;
     sigemptyset(&sa.sa_mask);
