@@ -14,6 +14,8 @@ coils: coils.yaml
 amplifier:                # AMC S16A8 current-mode servo; current and voltage limits come from coils.yaml
   current_loop_bandwidth: 2000   # [Hz] (R + Kp) / (2 pi L)
   peak_time: 2.0                 # [s] at peak current before the i^2 t foldback to the continuous current
+  command_timeout: 0             # [s] amplifier-side watchdog: no coil command this long -> 0 A (0 = off, so the
+                                 # drive's own watchdog is what acts; docs/drive.md "Amplifier-side watchdog")
 
 # Optional: the field sources the plant sums (default: the coils alone). A rotating_dipole is an actuator magnet
 # (seed ch.4) at a fixed pose and spin angle; with `commanded: true` (at most one) it follows

@@ -104,6 +104,10 @@ TEST(PlantConfig, BadValuesAreRejected) {
   EXPECT_THROW(loadPlantConfig(writeTemp("p7.yaml", "devices: [\n")), ConfigError);  // syntax
   EXPECT_THROW(loadPlantConfig(writeTemp("p8.yaml", dev + "  - file: " + deviceFile() + "\n")), ConfigError);  // dup id
   EXPECT_THROW(loadPlantConfig(writeTemp("p9.yaml", "amplifier: {current_loop_bandwidth: 1}\n" + dev)), ConfigError);
+  EXPECT_THROW(loadPlantConfig(writeTemp("p10.yaml", "amplifier: {command_timeout: -0.1}\n" + dev)), ConfigError);
+  EXPECT_THROW(loadPlantConfig(writeTemp("p11.yaml", "amplifier: {command_timeout: .nan}\n" + dev)), ConfigError);
+  EXPECT_DOUBLE_EQ(loadPlantConfig(writeTemp("p12.yaml", "amplifier: {command_timeout: 0.05}\n" + dev)).amplifier.command_timeout,
+                   0.05);
 }
 
 TEST(PlantConfig, DeviceFileValidation) {

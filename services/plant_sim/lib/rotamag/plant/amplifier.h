@@ -20,6 +20,8 @@ enum FaultFlag : uint32_t {
   kFaultVoltageSaturation = 1u << 1, // the servo output hit the supply rail
   kFaultPeakTrip = 1u << 2,          // i^2 t budget spent: limit folded back to the continuous current
   kFaultCommandExpired = 1u << 3,    // the streamed command schedule ran out: ramping to / at 0 A (a drive stall)
+  kFaultAmplifierWatchdog = 1u << 4, // no command for amplifier.command_timeout: outputs at 0 A (the amplifiers'
+                                     // own watchdog, independent of the drive process)
 };
 
 // Plain commands (no schedule) are extrapolated with their rate for at most this long, then held (a DAQ holds its

@@ -228,10 +228,11 @@ PlantConfig loadPlantConfig(const std::string& path) {
   const YAML::Node amp = root["amplifier"];
   if (amp.IsDefined() && !amp.IsNull()) {
     y.requireMap(amp, "amplifier");
-    y.onlyKeys(amp, "amplifier", {"current_loop_bandwidth", "peak_time"});
+    y.onlyKeys(amp, "amplifier", {"current_loop_bandwidth", "peak_time", "command_timeout"});
     c.amplifier.current_loop_bandwidth =
         y.positive(amp, "amplifier", "current_loop_bandwidth", c.amplifier.current_loop_bandwidth);
     c.amplifier.peak_time = y.positive(amp, "amplifier", "peak_time", c.amplifier.peak_time);
+    c.amplifier.command_timeout = y.number(amp, "amplifier", "command_timeout", c.amplifier.command_timeout, 0.0, 10.0);
   }
 
   if (y.has(root, "field_sources")) c.field_sources = readFieldSources(y, root["field_sources"]);

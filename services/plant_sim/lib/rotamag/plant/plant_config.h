@@ -38,6 +38,10 @@ struct DevicePlacement {
 struct AmplifierDynamics {
   double current_loop_bandwidth = 2000.0;  // [Hz] closed-loop bandwidth (R + Kp)/(2 pi L)
   double peak_time = 2.0;                  // [s] time at peak current before the i^2 t foldback (S16A8: 2 s)
+  // The amplifiers' own watchdog (issue 12): no coil command for this long -> outputs to zero, even while the
+  // drive process is frozen and a streamed schedule would still play. 0 = off (the default: tests of the drive's
+  // own watchdog need it off). A real rig gets it from its hardware (docs/drive.md "Amplifier-side watchdog").
+  double command_timeout = 0.0;            // [s]
 };
 
 // One entry of `field_sources:` (docs/decisions.md, "Field sources and device types (issue 9)"). Absent = the coils

@@ -1,6 +1,7 @@
 #include "rotamag/plant/plant_model.h"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "rotamag/device/device_types.h"
@@ -132,6 +133,12 @@ void PlantModel::absoluteTolerances(double* atol) const {
   }
 }
 
+double PlantModel::amplifierWatchdogTrip(const PlantInputs& in) const {
+  const double timeout = config_.amplifier.command_timeout;
+  if (!(timeout > 0.0)) return std::numeric_limits<double>::infinity();
+  return in.command[0].t_sample + timeout;  // every command (plain or streamed) stamps its arrival here
+}
+
 void PlantModel::derivative(double t, const double* y, const PlantInputs& in, PlantWorkspace& ws,
                             double* ydot) const {
   // Amplifiers and coils (seed ch.2 sec.4.1): current servo into L di/dt = V - R i.
@@ -141,8 +148,9 @@ void PlantModel::derivative(double t, const double* y, const PlantInputs& in, Pl
     playCoilSchedule(in.schedule, t, played);  // the streamed schedule at this very time
     command = &played;
   }
+  const bool enabled = in.enabled && !amplifierWatchdogTripped(in, t);
   for (int c = 0; c < kChannels; ++c) {
-    const ServoOutput so = servo(amplifiers_[c], (*command)[c], in.enabled, in.current_limit[c], t, y[c]);
+    const ServoOutput so = servo(amplifiers_[c], (*command)[c], enabled, in.current_limit[c], t, y[c]);
     ws.servo[c] = so;
     ydot[c] = coilCurrentRate(amplifiers_[c], so.voltage, y[c]);
   }

@@ -116,6 +116,10 @@ class PlantModel {
   const PlantConfig& config() const { return config_; }
   const CoilSystem& coils() const { return config_.coils.system; }
   const AmplifierChannel& amplifier(int channel) const { return amplifiers_[channel]; }
+  // The amplifiers' own watchdog (amplifier.command_timeout): the model time it trips at under `in` (the last
+  // command's arrival + the timeout; +inf when off), and whether it has at t. Tripped, the servos are disabled.
+  double amplifierWatchdogTrip(const PlantInputs& in) const;
+  bool amplifierWatchdogTripped(const PlantInputs& in, double t) const { return t >= amplifierWatchdogTrip(in); }
   int deviceCount() const { return static_cast<int>(devices_.size()); }
   // Device k's model (its type's dynamics, step-out, planner inverse, appearance).
   const device::DeviceModel& device(int k) const { return *devices_[k]; }

@@ -110,8 +110,9 @@ std::array<double, CoilSystem::kChannels> references(const PlantModel& model, co
     command = &played;
   }
   std::array<double, CoilSystem::kChannels> r{};
+  const bool enabled = in.enabled && !model.amplifierWatchdogTripped(in, t);
   for (int c = 0; c < CoilSystem::kChannels; ++c)
-    r[c] = servo(model.amplifier(c), (*command)[c], in.enabled, in.current_limit[c], t, y[c]).i_ref;
+    r[c] = servo(model.amplifier(c), (*command)[c], enabled, in.current_limit[c], t, y[c]).i_ref;
   return r;
 }
 
@@ -160,7 +161,8 @@ void PlantSimulator::setCommand(const Vec3& current, const Vec3& current_rate, b
   const double atol_i = model_.config().integration.atol_current;
   for (int c = 0; c < CoilSystem::kChannels; ++c) {
     const AmplifierChannel& a = model_.amplifier(c);
-    const double before = servo(a, inputs_.command[c], inputs_.enabled, inputs_.current_limit[c], t_, y[c]).i_ref;
+    const bool was_on = inputs_.enabled && !model_.amplifierWatchdogTripped(inputs_, t_);
+    const double before = servo(a, inputs_.command[c], was_on, inputs_.current_limit[c], t_, y[c]).i_ref;
     const double after = servo(a, next.command[c], next.enabled, next.current_limit[c], t_, y[c]).i_ref;
     if (std::abs(after - before) > kReinitJump * atol_i) need_reinit_ = true;
   }
@@ -244,6 +246,15 @@ void PlantSimulator::step() { advance(model_.config().integration.step); }
 
 void PlantSimulator::advance(double dt) {
   if (!(dt > 0.0)) return;
+  // The amplifiers' watchdog trips inside this step: integrate up to it, restart CVODE on the jump of i_ref.
+  const double trip = model_.amplifierWatchdogTrip(inputs_);
+  if (trip > t_ + 1e-9 && trip < t_ + dt - 1e-9) {
+    const double t_end = t_ + dt;
+    advance(trip - t_);
+    need_reinit_ = true;
+    advance(t_end - t_);
+    return;
+  }
   double* y = N_VGetArrayPointer(cv_->y);
   const Vec3 i_start(y[0], y[1], y[2]);
   if (need_reinit_) reinit();
@@ -284,7 +295,9 @@ void PlantSimulator::evaluateOutputs() {
     flags_now_ |= out_.servo[c].flags;
     if (thermal_[c].folded) flags_now_ |= kFaultPeakTrip;
   }
-  if (inputs_.schedule.active && inputs_.enabled) {
+  if (inputs_.enabled && model_.amplifierWatchdogTripped(inputs_, t_)) {
+    flags_now_ |= kFaultAmplifierWatchdog;  // outputs at 0 A until a command arrives
+  } else if (inputs_.schedule.active && inputs_.enabled) {
     std::array<ChannelCommand, CoilSystem::kChannels> played;
     if (playCoilSchedule(inputs_.schedule, t_, played) != drive::PlaybackPhase::kPlaying)
       flags_now_ |= kFaultCommandExpired;  // the drive's stream ran out: ramping to / at 0 A
