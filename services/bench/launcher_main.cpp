@@ -1,6 +1,7 @@
-// rotamag-bench: starts a whole topology from a compose-style file (deploy/bench.compose.yaml) on a fresh DDS
-// domain, each service its own process with prefixed output, runs the job to its end, stops everything in
-// reverse order by PID and cleans the shared memory left behind. Exit code = the job's exit code.
+// rotamag-bench: starts a whole topology from a compose file (deploy/bench.compose.yaml, also a valid Docker
+// Compose file: docs/deploy.md) on a fresh DDS domain, each service its own process with prefixed output, runs
+// the job to its end, stops everything in reverse order by PID and cleans the shared memory left behind.
+// Exit code = the job's exit code.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -134,6 +135,14 @@ int main(int argc, char** argv) {
     s << v;
     return s.str();
   };
+  // Everything the launcher exports to its services is a compose variable too: the compose file's
+  // `environment:` (which the services need under Docker Compose, docs/deploy.md) then expands natively to the
+  // launcher's own values instead of the container defaults.
+  vars["ROTAMAG_SCENARIO_SCALE"] = text(scale);
+  vars["ROTAMAG_VISCOSITY_SCALE"] = text(viscosity_scale);
+  vars["ROTAMAG_CLOCK"] = sim_clock ? "sim" : envOr("ROTAMAG_CLOCK", "wall");
+  vars["ROTAMAG_LOCKSTEP_WAIT"] = envOr(
+      "ROTAMAG_LOCKSTEP_WAIT", magnet_rig ? "motor-drive,field-planner,scenario" : "coil-drive,field-planner,scenario");
 
   ComposeFile compose;
   try {
@@ -214,15 +223,14 @@ int main(int argc, char** argv) {
       {"ROTAMAG_OUT", out_abs},
       {"ROTAMAG_CONFIG_DIR", vars["ROTAMAG_CONFIG"]},
       {"ROTAMAG_SOURCE", source},
-      {"ROTAMAG_SCENARIO_SCALE", text(scale)},
-      {"ROTAMAG_VISCOSITY_SCALE", text(viscosity_scale)},
+      {"ROTAMAG_SCENARIO_SCALE", vars["ROTAMAG_SCENARIO_SCALE"]},
+      {"ROTAMAG_VISCOSITY_SCALE", vars["ROTAMAG_VISCOSITY_SCALE"]},
       {"ROTAMAG_PLANT_CONFIG", vars["ROTAMAG_PLANT_CONFIG"]},
   };
   if (sim_clock) {
     // The plant steps only once these have joined (the optional localization joins before the planner starts).
     options.environment["ROTAMAG_CLOCK"] = "sim";
-    options.environment["ROTAMAG_LOCKSTEP_WAIT"] = envOr(
-        "ROTAMAG_LOCKSTEP_WAIT", magnet_rig ? "motor-drive,field-planner,scenario" : "coil-drive,field-planner,scenario");
+    options.environment["ROTAMAG_LOCKSTEP_WAIT"] = vars["ROTAMAG_LOCKSTEP_WAIT"];
     note("simulated clock: lock-step on the plant's model time (waiting for " +
          options.environment["ROTAMAG_LOCKSTEP_WAIT"] + ")");
   }

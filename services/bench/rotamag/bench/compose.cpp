@@ -1,6 +1,7 @@
 #include "rotamag/bench/compose.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <fstream>
 #include <functional>
@@ -74,23 +75,115 @@ bool validServiceName(const std::string& n) {
   return std::all_of(n.begin(), n.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.'; });
 }
 
-ServiceSpec parseService(const Ctx& ctx, const std::string& name, const YAML::Node& key, const YAML::Node& node) {
+// YAML 1.1 merge keys (`<<: *anchor` or `<<: [*a, *b]`), which yaml-cpp reads as a plain key: the mapping's own
+// keys win, then the merged mappings' in list order (shallow, as Docker Compose does).
+YAML::Node resolveMerges(const Ctx& ctx, const YAML::Node& map, const std::string& where) {
+  if (!map.IsDefined() || !map.IsMap()) return map;
+  const YAML::Node merge = map["<<"];
+  if (!merge) return map;
+  YAML::Node out(YAML::NodeType::Map);
+  for (const auto& kv : map) {
+    if (kv.first.as<std::string>() != "<<") out.force_insert(kv.first, kv.second);
+  }
+  std::vector<YAML::Node> sources;
+  if (merge.IsMap()) {
+    sources.push_back(merge);
+  } else if (merge.IsSequence()) {
+    for (const auto& m : merge) sources.push_back(m);
+  }
+  if (sources.empty()) ctx.fail(merge, where + ".<<", "a merge key takes a mapping or a list of mappings (*anchors)");
+  for (const YAML::Node& src : sources) {
+    if (!src.IsMap()) ctx.fail(merge, where + ".<<", "a merge key takes a mapping or a list of mappings (*anchors)");
+    for (const auto& kv : src) {
+      if (!out[kv.first.as<std::string>()]) out.force_insert(kv.first, kv.second);
+    }
+  }
+  return out;
+}
+
+// depends_on: compose's list [a, b] or its long form {a: {condition: ...}}. Natively both wait for the
+// dependency's x-rotamag readiness rule; service_completed_successfully (wait for an exit) has no native meaning.
+std::vector<std::string> parseDependsOn(const Ctx& ctx, const YAML::Node& deps, const std::string& where) {
+  std::vector<std::string> out;
+  if (deps.IsNull()) return out;
+  if (deps.IsSequence()) {
+    for (size_t i = 0; i < deps.size(); ++i) {
+      if (!deps[i].IsScalar()) ctx.fail(deps[i], where, "must be a list of service names");
+      out.push_back(deps[i].as<std::string>());
+    }
+    return out;
+  }
+  if (!deps.IsMap()) ctx.fail(deps, where, "must be a list of service names (or compose's {name: {condition: ...}})");
+  for (const auto& kv : deps) {
+    const std::string name = kv.first.as<std::string>();
+    const std::string w = where + "." + name;
+    if (!kv.second.IsNull()) {
+      ctx.checkKeys(kv.second, w, {"condition"});
+      if (const YAML::Node c = kv.second["condition"]) {
+        const std::string cond = c.IsScalar() ? c.as<std::string>() : "";
+        if (cond != "service_started" && cond != "service_healthy") {
+          ctx.fail(c, w + ".condition",
+                   "'" + cond + "': rotamag-bench supports service_started and service_healthy (both wait for the "
+                   "service's x-rotamag.ready rule)");
+        }
+      }
+    }
+    out.push_back(name);
+  }
+  return out;
+}
+
+void parseReady(const Ctx& ctx, const YAML::Node& ready, const std::string& where, ReadySpec& r) {
+  ctx.checkKeys(ready, where, {"topic_health", "delay", "timeout", "service"});
+  if (ready["topic_health"]) r.topic_health = ctx.boolean(ready["topic_health"], where + ".topic_health");
+  if (ready["delay"]) r.delay = ctx.number(ready["delay"], where + ".delay", 0);
+  if (ready["timeout"]) r.timeout = ctx.number(ready["timeout"], where + ".timeout", 0.1);
+  if (ready["service"]) r.health_name = ctx.scalar(ready["service"], where + ".service");
+  if (!r.topic_health && (ready["timeout"] || ready["service"])) {
+    ctx.fail(ready, where, "'timeout' and 'service' only apply with topic_health: true");
+  }
+}
+
+// Container-only compose keys: type-checked so a malformed one fails here as in `docker-compose config`, then
+// ignored (natively the services run on the host, sharing its network, IPC and PID namespaces).
+void checkContainerKeys(const Ctx& ctx, const YAML::Node& node, const std::string& where) {
+  for (const char* key : {"image", "network_mode", "ipc", "pid"}) {
+    if (const YAML::Node v = node[key]; v && !v.IsScalar()) ctx.fail(v, where + "." + key, "must be a string");
+  }
+  if (const YAML::Node b = node["build"]; b && !b.IsScalar()) {
+    ctx.checkKeys(b, where + ".build", {"context", "dockerfile", "args", "target"});
+  }
+  if (const YAML::Node v = node["volumes"]) {
+    if (!v.IsSequence()) ctx.fail(v, where + ".volumes", "must be a list of \"host:container[:mode]\" strings");
+    for (size_t i = 0; i < v.size(); ++i) {
+      if (!v[i].IsScalar()) ctx.fail(v[i], where + ".volumes", "must be a list of \"host:container[:mode]\" strings");
+    }
+  }
+}
+
+ServiceSpec parseService(const Ctx& ctx, const std::string& name, const YAML::Node& key, const YAML::Node& raw) {
   const std::string where = "services." + name;
   if (!validServiceName(name)) ctx.fail(key, where, "service names use letters, digits, '-', '_' and '.'");
-  ctx.checkKeys(node, where, {"command", "environment", "depends_on", "ready", "job", "optional", "stop_timeout"});
+  if (!raw.IsMap()) ctx.fail(raw, where, "must be a mapping");
+  const YAML::Node node = resolveMerges(ctx, raw, where);
+  // Compose keys (compose semantics), then the native-only shorthand kept for older files (`docker-compose
+  // config` rejects it): ready, job, optional, stop_timeout, the same as in x-rotamag / stop_grace_period.
+  ctx.checkKeys(node, where,
+                {"command", "environment", "depends_on", "stop_grace_period", "image", "build", "network_mode", "ipc",
+                 "pid", "volumes", "ready", "job", "optional", "stop_timeout"});
   ServiceSpec s;
   s.name = name;
   s.line = key.Mark().line + 1;
 
   const YAML::Node cmd = node["command"];
-  if (!cmd) ctx.fail(node, where, "missing 'command' (a list: [program, arg, ...])");
+  if (!cmd) ctx.fail(raw, where, "missing 'command' (a list: [program, arg, ...])");
   if (!cmd.IsSequence() || cmd.size() == 0) ctx.fail(cmd, where + ".command", "must be a non-empty list of strings");
   for (size_t i = 0; i < cmd.size(); ++i) {
     s.command.push_back(ctx.scalar(cmd[i], where + ".command[" + std::to_string(i) + "]"));
   }
   if (s.command.front().empty()) ctx.fail(cmd, where + ".command[0]", "the program is empty");
 
-  if (const YAML::Node env = node["environment"]) {
+  if (const YAML::Node env = resolveMerges(ctx, node["environment"], where + ".environment")) {
     if (env.IsMap()) {
       for (const auto& kv : env) {
         const std::string k = kv.first.as<std::string>();
@@ -108,32 +201,65 @@ ServiceSpec parseService(const Ctx& ctx, const std::string& name, const YAML::No
     }
   }
 
-  if (const YAML::Node deps = node["depends_on"]) {
-    if (!deps.IsSequence() && !deps.IsNull()) ctx.fail(deps, where + ".depends_on", "must be a list of service names");
-    for (size_t i = 0; deps.IsSequence() && i < deps.size(); ++i) {
-      if (!deps[i].IsScalar()) ctx.fail(deps[i], where + ".depends_on", "must be a list of service names");
-      s.depends_on.push_back(deps[i].as<std::string>());
-    }
+  if (const YAML::Node deps = node["depends_on"]) s.depends_on = parseDependsOn(ctx, deps, where + ".depends_on");
+  checkContainerKeys(ctx, node, where);
+
+  // The bench's settings: x-rotamag (valid compose), or the older top-level shorthand; not both for one setting.
+  const YAML::Node ext = node["x-rotamag"];
+  if (ext) ctx.checkKeys(ext, where + ".x-rotamag", {"ready", "job", "optional"});
+  auto setting = [&](const char* k) -> std::pair<YAML::Node, std::string> {
+    const YAML::Node top = node[k];
+    if (!ext || !ext[k]) return {top, where + "." + k};
+    if (top) ctx.fail(top, where + "." + k, "given both here and in x-rotamag; keep the x-rotamag one");
+    return {ext[k], where + ".x-rotamag." + k};
+  };
+  if (const auto [ready, w] = setting("ready"); ready) parseReady(ctx, ready, w, s.ready);
+  if (const auto [job, w] = setting("job"); job) s.job = ctx.boolean(job, w);
+  if (const auto [opt, w] = setting("optional"); opt) {
+    s.optional = ctx.boolean(opt, w);
+    if (s.job && s.optional) ctx.fail(opt, w, "a job cannot be optional");
   }
 
-  if (const YAML::Node ready = node["ready"]) {
-    ctx.checkKeys(ready, where + ".ready", {"topic_health", "delay", "timeout", "service"});
-    if (ready["topic_health"]) s.ready.topic_health = ctx.boolean(ready["topic_health"], where + ".ready.topic_health");
-    if (ready["delay"]) s.ready.delay = ctx.number(ready["delay"], where + ".ready.delay", 0);
-    if (ready["timeout"]) s.ready.timeout = ctx.number(ready["timeout"], where + ".ready.timeout", 0.1);
-    if (ready["service"]) s.ready.health_name = ctx.scalar(ready["service"], where + ".ready.service");
-    if (!s.ready.topic_health && (ready["timeout"] || ready["service"])) {
-      ctx.fail(ready, where + ".ready", "'timeout' and 'service' only apply with topic_health: true");
+  const YAML::Node grace = node["stop_grace_period"];
+  if (grace && node["stop_timeout"]) ctx.fail(node["stop_timeout"], where + ".stop_timeout", "given with stop_grace_period; keep stop_grace_period");
+  if (grace) {
+    if (!grace.IsScalar()) ctx.fail(grace, where + ".stop_grace_period", "must be a compose duration such as \"15s\"");
+    try {
+      s.stop_timeout = parseComposeDuration(grace.as<std::string>());
+    } catch (const std::invalid_argument& e) {
+      ctx.fail(grace, where + ".stop_grace_period", e.what());
     }
   }
-  if (node["job"]) s.job = ctx.boolean(node["job"], where + ".job");
-  if (node["optional"]) s.optional = ctx.boolean(node["optional"], where + ".optional");
-  if (s.job && s.optional) ctx.fail(node["optional"], where + ".optional", "a job cannot be optional");
   if (node["stop_timeout"]) s.stop_timeout = ctx.number(node["stop_timeout"], where + ".stop_timeout", 0);
   return s;
 }
 
 }  // namespace
+
+double parseComposeDuration(const std::string& text) {
+  static const char* const kUnits[] = {"h", "m", "s", "ms", "us"};
+  static const double kSeconds[] = {3600, 60, 1, 1e-3, 1e-6};
+  const std::string why = "'" + text + "' is not a compose duration (e.g. \"15s\", \"1m30s\", \"500ms\"; units h, m, s, ms, us in that order)";
+  double total = 0;
+  size_t i = 0, next_unit = 0;
+  if (text.empty()) throw std::invalid_argument(why);
+  while (i < text.size()) {
+    const size_t start = i;
+    while (i < text.size() && (std::isdigit(static_cast<unsigned char>(text[i])) || text[i] == '.')) ++i;
+    if (i == start) throw std::invalid_argument(why);
+    const std::string number = text.substr(start, i - start);
+    if (std::count(number.begin(), number.end(), '.') > 1 || number == ".") throw std::invalid_argument(why);
+    const size_t unit_start = i;
+    while (i < text.size() && std::isalpha(static_cast<unsigned char>(text[i]))) ++i;
+    const std::string unit = text.substr(unit_start, i - unit_start);
+    size_t u = next_unit;
+    while (u < 5 && unit != kUnits[u]) ++u;
+    if (u == 5) throw std::invalid_argument(why);
+    total += std::stod(number) * kSeconds[u];
+    next_unit = u + 1;
+  }
+  return total;
+}
 
 const ServiceSpec* ComposeFile::find(const std::string& name) const {
   for (const auto& s : services) {

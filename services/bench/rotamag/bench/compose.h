@@ -1,6 +1,10 @@
 #pragma once
-// The bench's compose-style topology file (deploy/bench.compose.yaml, format in docs/bench.md):
-// services with a command, environment, dependencies, a readiness rule and an optional `job` flag.
+// The bench's topology file (deploy/bench.compose.yaml, format in docs/bench.md): a valid Docker Compose file
+// (docs/deploy.md) that rotamag-bench also runs natively. Compose keys keep compose semantics (command,
+// environment, depends_on, stop_grace_period); the bench's own settings (readiness rule, `job`, `optional`) sit
+// in the `x-rotamag` extension of a service, which Docker Compose ignores. Container-only keys (image, build,
+// network_mode, ipc, pid, volumes) are type-checked and ignored: natively every service already shares the
+// host's network, IPC and PID namespaces. YAML merge keys (`<<: *anchor`) are resolved.
 // Parsing validates everything up front (unknown keys, types, unknown dependencies, cycles) so a typo
 // fails before any process starts, with the file, line and key in the message.
 #include <map>
@@ -32,7 +36,7 @@ struct ServiceSpec {
   ReadySpec ready;
   bool job = false;            // the bench ends when every job has exited
   bool optional = false;       // failing to start, to become ready, or exiting is reported, the run goes on
-  double stop_timeout = 5.0;   // [s] SIGTERM grace before SIGKILL of the process group
+  double stop_timeout = 5.0;   // [s] SIGTERM grace before SIGKILL of the process group (stop_grace_period)
   int line = 0;                // where it was declared (messages)
 };
 
@@ -46,6 +50,10 @@ struct ComposeFile {
 ComposeFile parseCompose(const std::string& yaml_text, const std::map<std::string, std::string>& variables,
                          const std::string& origin = "<compose>");
 ComposeFile loadCompose(const std::string& path, const std::map<std::string, std::string>& variables);
+
+// A compose duration ("15s", "1m30s", "1.5s", "500ms", "2h"): units h, m, s, ms, us, in that order, each at
+// most once. Throws std::invalid_argument naming what is wrong.
+double parseComposeDuration(const std::string& text);
 
 // Dependencies before dependents; ties keep file order. Throws ComposeError naming a cycle.
 std::vector<std::string> startOrder(const ComposeFile& compose);
