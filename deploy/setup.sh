@@ -12,6 +12,14 @@ PACKAGES=(
   libcomedi-dev
   python3 iproute2 procps
 )
+# Test-only tools (deploy/test.sh): docker-compose validates the bench's compose files (no engine needed).
+# deploy/Dockerfile passes --no-test-tools: the image builds and runs rotamag, it runs no tests.
+TEST_TOOLS=(docker-compose)
+case "${1:-}" in
+  "") PACKAGES+=("${TEST_TOOLS[@]}") ;;
+  --no-test-tools) ;;
+  *) echo "usage: $0 [--no-test-tools]" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${PACKAGES[@]}"; do

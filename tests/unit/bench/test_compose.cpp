@@ -161,4 +161,13 @@ TEST(Compose, ShippedBenchFileIsValid) {
   EXPECT_EQ(c.find("localization")->command[2], "/cfg/localization.yaml");
   EXPECT_TRUE(c.find("localization")->optional);
   EXPECT_EQ(c.find("localization")->depends_on, std::vector<std::string>{"plant"});
+  // Compose keys: stop_grace_period 15s; the shared environment (a merge key) expands to the launcher's values,
+  // not to the container defaults.
+  EXPECT_DOUBLE_EQ(c.find("scenario")->stop_timeout, 15);
+  EXPECT_DOUBLE_EQ(c.find("plant")->stop_timeout, 5);
+  for (const auto& s : c.services) {
+    EXPECT_EQ(s.environment.at("ROTAMAG_OUT"), "/tmp/out") << s.name;
+    EXPECT_EQ(s.environment.at("ROTAMAG_CONFIG_DIR"), "/cfg") << s.name;
+    EXPECT_EQ(s.environment.at("ROTAMAG_PLANT_CONFIG"), "/out/plant.yaml") << s.name;
+  }
 }

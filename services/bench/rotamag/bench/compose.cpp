@@ -95,7 +95,9 @@ YAML::Node resolveMerges(const Ctx& ctx, const YAML::Node& map, const std::strin
   for (const YAML::Node& src : sources) {
     if (!src.IsMap()) ctx.fail(merge, where + ".<<", "a merge key takes a mapping or a list of mappings (*anchors)");
     for (const auto& kv : src) {
-      if (!out[kv.first.as<std::string>()]) out.force_insert(kv.first, kv.second);
+      // Looked up through a const view: yaml-cpp's non-const operator[] would insert an empty entry.
+      const YAML::Node& present = out;
+      if (!present[kv.first.as<std::string>()]) out.force_insert(kv.first, kv.second);
     }
   }
   return out;
