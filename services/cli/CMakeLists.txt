@@ -1,6 +1,7 @@
 # Operator CLI `rotamag`. DDS-free pieces live in rotamag_cli_lib (unit-tested).
 add_library(rotamag_cli_lib STATIC solve_commands.cpp calibrate_swimmer.cpp axis_response.cpp model_calibration.cpp waypoints_file.cpp
-            json_fields.cpp magnet_solve.cpp dipole_calibration.cpp magnet_task_file.cpp)
+            json_fields.cpp magnet_solve.cpp dipole_calibration.cpp magnet_task_file.cpp
+            stepout_solve.cpp)
 target_include_directories(rotamag_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rotamag_cli_lib PUBLIC rotamag_core rotamag_config nlohmann_json::nlohmann_json yaml-cpp)
 

@@ -33,6 +33,7 @@
 #include "rotamag/config/device_calibration.h"
 #include "rotamag/camera/camera_calibration.h"
 #include "solve_commands.h"
+#include "stepout_solve.h"
 #include "waypoints_file.h"
 
 namespace rotamag {
@@ -158,6 +159,7 @@ int run(int argc, char** argv) {
   auto* solve_sr = solve->add_subcommand("swimmer-resistance", "seed ch.2 sec.2: helix (+head) 6-DOF resistance");
   std::vector<std::pair<CLI::App*, const MagnetCalculator*>> solve_magnet;
   for (const MagnetCalculator& c : magnetCalculators()) solve_magnet.emplace_back(solve->add_subcommand(c.name, c.help), &c);
+  for (const MagnetCalculator& c : stepOutCalculators()) solve_magnet.emplace_back(solve->add_subcommand(c.name, c.help), &c);
 
   // velocity
   auto* velocity = app.add_subcommand("velocity", "command a world-frame velocity to a device");
