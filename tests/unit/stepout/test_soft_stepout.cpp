@@ -166,5 +166,19 @@ TEST(SoftStepOut, MeanRotationUnderTheBodysOwnTorqueVsIntegration) {
   }
 }
 
+TEST(SoftStepOut, ProfileMeanCloseToStepOutAndFarAbove) {
+  // Below saturation eq 5 is exact for the soft profile: the quadrature must resolve the slip period where the
+  // integrand peaks sharply (just above step-out) and where the mean is tiny (far above).
+  const SoftBody b = body();
+  const double h = 0.5 * softLinearFieldLimit(b), so = softStepOutRate(b, h, kDrag);
+  for (double x : {1 + 1e-6, 1 + 1e-3, 1.01, 10.0, 1000.0}) {
+    const double eq5 = meanRotationRate(x * so, so);
+    EXPECT_NEAR(softMeanRotationRate(b, h, kDrag, x * so), eq5, 1e-7 * eq5) << x;
+  }
+  EXPECT_EQ(softMeanRotationRate(b, h, kDrag, so), so);  // at step-out: locked
+  // A generic profile with a root of alpha' locks.
+  EXPECT_EQ(profileMeanRotationRate([](double a) { return 2.0 * std::sin(a); }, 2 * kPi, 1.5), 1.5);
+}
+
 }  // namespace
 }  // namespace rotamag::stepout

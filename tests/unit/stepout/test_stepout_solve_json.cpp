@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 #include <stdexcept>
 #include <string>
 
@@ -94,6 +95,23 @@ TEST(StepOutSolveJson, RatioRangeAndItsInverse) {
   EXPECT_NEAR(no["nearest_feasible_ratio"].get<double>(), rr["max_rotation_ratio"].get<double>(), 1e-12);
   EXPECT_TRUE(no.contains("reason"));
   expectFieldError(solveRatioFieldRateJson, {{"stepout_frequencies", {1.0, 2.0}}}, "'rotation_ratio'");
+}
+
+TEST(StepOutSolveJson, EveryCalculatorNamedOnceAndRefusesAnEmptyRequest) {
+  // Names must not collide with the magnet rig's (both lists become `rotamag solve` subcommands).
+  std::set<std::string> names;
+  for (const MagnetCalculator& c : magnetCalculators()) names.insert(c.name);
+  for (const MagnetCalculator& c : stepOutCalculators()) {
+    EXPECT_TRUE(names.insert(c.name).second) << c.name;
+    try {
+      c.solve(json::object());
+      ADD_FAILURE() << c.name << " accepted {}";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("field"), std::string::npos) << c.name << ": " << e.what();
+    }
+  }
+  for (const char* n : {"stepout", "mean-rotation", "velocity-ratio", "ratio-range", "ratio-field-rate"})
+    EXPECT_EQ(names.count(n), 1u) << n;
 }
 
 }  // namespace

@@ -1,7 +1,9 @@
 #include "rotamag/stepout/profile_mean_rotation.h"
 
 #include <cmath>
+#include <queue>
 #include <stdexcept>
+#include <vector>
 
 #include "rotamag/stepout/arguments.h"
 #include "rotamag/stepout/soft_magnetization.h"
@@ -14,17 +16,49 @@ namespace {
 
 struct Locked {};  // thrown inside the quadrature when alpha' <= 0 somewhere: the lag has a fixed point
 
-// Adaptive Simpson on 1 / g: refines where the integrand peaks (near step-out) or has a kink (a soft body at the
-// onset of saturation), where a fixed grid converges slowly.
-double simpson(const std::function<double(double)>& inv, double a, double b, double fa, double fm, double fb,
-               double whole, double tol, int depth) {
-  const double m = 0.5 * (a + b), lm = 0.5 * (a + m), rm = 0.5 * (m + b);
-  const double flm = inv(lm), frm = inv(rm);
-  const double left = (m - a) / 6 * (fa + 4 * flm + fm), right = (b - m) / 6 * (fm + 4 * frm + fb);
-  const double delta = left + right - whole;
-  if (depth <= 0 || std::abs(delta) <= 15 * tol) return left + right + delta / 15;
-  return simpson(inv, a, m, fa, flm, fm, left, 0.5 * tol, depth - 1) +
-         simpson(inv, m, b, fm, frm, fb, right, 0.5 * tol, depth - 1);
+// One Simpson panel [a, b] with its halves evaluated: err = |halves - whole| estimates the halves' error x 15.
+struct Panel {
+  double a, b, fa, fm, fb, whole, halves, flm, frm, err;
+};
+
+Panel panel(const std::function<double(double)>& inv, double a, double b, double fa, double fm, double fb) {
+  const double m = 0.5 * (a + b);
+  const double flm = inv(0.5 * (a + m)), frm = inv(0.5 * (m + b));
+  const double whole = (b - a) / 6 * (fa + 4 * fm + fb);
+  const double halves = (b - a) / 12 * (fa + 4 * flm + 2 * fm + 4 * frm + fb);
+  return {a, b, fa, fm, fb, whole, halves, flm, frm, std::abs(halves - whole)};
+}
+
+// Globally adaptive Simpson on 1 / g: always splits the panel with the largest error, so the work goes where the
+// integrand peaks (just above step-out) or has a kink (a soft body at the onset of saturation), where a fixed
+// grid converges slowly. Stops at a relative error 1e-12 or after ~4M evaluations (just above step-out g loses
+// digits to cancellation; the mean's error is then ~ sqrt(omega_h^2 - omega_so^2) / omega_h times T's, tiny).
+double slipPeriodQuadrature(const std::function<double(double)>& inv, double period) {
+  auto worse = [](const Panel& x, const Panel& y) { return x.err < y.err; };
+  std::priority_queue<Panel, std::vector<Panel>, decltype(worse)> panels(worse);
+  double total = 0.0, err = 0.0;
+  const int pieces = 64;  // start on a grid so a narrow peak is not stepped over
+  for (int i = 0; i < pieces; ++i) {
+    const double a = period * i / pieces, b = period * (i + 1) / pieces;
+    const Panel p = panel(inv, a, b, inv(a), inv(0.5 * (a + b)), inv(b));
+    total += p.halves;
+    err += p.err;
+    panels.push(p);
+  }
+  for (long evals = 0; err > 1e-12 * 15 * total && evals < (4L << 20); evals += 4) {
+    const Panel p = panels.top();
+    panels.pop();
+    const double m = 0.5 * (p.a + p.b);
+    const Panel l = panel(inv, p.a, m, p.fa, p.flm, p.fm), r = panel(inv, m, p.b, p.fm, p.frm, p.fb);
+    total += l.halves + r.halves - p.halves;
+    err += l.err + r.err - p.err;
+    panels.push(l);
+    panels.push(r);
+  }
+  // Richardson: each panel's halves + (halves - whole) / 15.
+  double t = 0.0;
+  for (; !panels.empty(); panels.pop()) t += panels.top().halves + (panels.top().halves - panels.top().whole) / 15;
+  return t;
 }
 
 }  // namespace
@@ -38,19 +72,7 @@ double profileMeanRotationRate(const std::function<double(double)>& f, double pe
     return 1.0 / g;
   };
   try {
-    // A coarse look for a root of alpha' first, and the scale of the slip period for the tolerance.
-    const int n = 1024;
-    double coarse = 0.0;
-    for (int i = 0; i < n; ++i) coarse += inv(period * i / n);
-    coarse *= period / n;
-    double t = 0.0;
-    const int pieces = 16;  // start the refinement on a grid so a narrow peak is not stepped over
-    for (int i = 0; i < pieces; ++i) {
-      const double a = period * i / pieces, b = period * (i + 1) / pieces;
-      const double fa = inv(a), fm = inv(0.5 * (a + b)), fb = inv(b);
-      t += simpson(inv, a, b, fa, fm, fb, (b - a) / 6 * (fa + 4 * fm + fb), 1e-13 * coarse / pieces, 40);
-    }
-    return field_rate - period / t;
+    return field_rate - period / slipPeriodQuadrature(inv, period);
   } catch (const Locked&) {
     return field_rate;
   }

@@ -3,7 +3,9 @@
 // model of seed ch.3 eq 2 without assuming tau is a pure sine, e.g. a soft body between the saturation regimes,
 // where eq 5 is only approximate). If omega_h - f(alpha) has a root the body locks to the field (mean = omega_h);
 // otherwise alpha slips one period P in T = ∫_0^P d alpha / (omega_h - f(alpha)) and the mean is omega_h - P / T.
-// T by adaptive Simpson quadrature (refined where 1 / alpha' peaks near step-out or f has a kink).
+// T by adaptive Simpson quadrature (refined where 1 / alpha' peaks near step-out or f has a kink). A root of
+// alpha' is found only where the quadrature samples; when the profile's maximum is known, compare with it first
+// (softMeanRotationRate does).
 #include <functional>
 
 #include "rotamag/stepout/soft_body.h"
