@@ -67,6 +67,15 @@ TEST(MeanRotation, SlipPeriodVsIntegration) {
     EXPECT_EQ(m.slips, 29);
     EXPECT_NEAR(wh - m.mean_rate, torquePeriod(kind) / t_slip, 1e-7 * wh);
   }
+  // The synchronous lag is a stable root of alpha' (eq 2): zero there, restoring on either side.
+  for (BodyKind kind : {BodyKind::permanent, BodyKind::soft}) {
+    for (double x : {0.1, 0.5, 0.9}) {
+      const double wh = x * kStepOut, a = synchronousLag(kind, wh, kStepOut);
+      EXPECT_NEAR(lagRate(kind, wh, kStepOut, a), 0.0, 1e-12 * kStepOut);
+      EXPECT_GT(lagRate(kind, wh, kStepOut, a - 1e-3), 0.0);
+      EXPECT_LT(lagRate(kind, wh, kStepOut, a + 1e-3), 0.0);
+    }
+  }
   EXPECT_THROW(slipPeriod(BodyKind::permanent, kStepOut, kStepOut), std::invalid_argument);
   EXPECT_THROW(synchronousLag(BodyKind::soft, 1.1 * kStepOut, kStepOut), std::invalid_argument);
 }
