@@ -21,6 +21,7 @@
 #include "dipole_calibration.h"
 #include "magnet_solve.h"
 #include "model_calibration.h"
+#include "monitor_commands.h"
 #include "rotamag/config/coil_config.h"
 #include "rotamag/dds/msg_convert.h"
 #include "rotamag/dds/node.h"
@@ -291,9 +292,11 @@ int run(int argc, char** argv) {
   cal_camera->add_option("--square", square, "square size [m]");
   cal_camera->add_option("--out", camera_out, "camera YAML to write (camera id = file name)")->required();
 
+  cli::MonitorCommands monitor(app);  // topics, echo, hz (docs/cli.md "Monitoring")
   CLI11_PARSE(app, argc, argv);
 
   try {
+    if (auto rc = monitor.run()) return *rc;
     if (*solve_hv) return runSolve("helical-velocity", solveHelicalVelocityJson);
     if (*solve_sr) return runSolve("swimmer-resistance", solveSwimmerResistanceJson);
     for (const auto& [sub, calc] : solve_magnet)

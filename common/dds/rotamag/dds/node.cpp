@@ -184,6 +184,8 @@ Node::Node(const std::string& service_name) : impl_(std::make_unique<Impl>()), s
     throw std::runtime_error("DDS participant profile '" + profile + "' not found in '" + file + "'");
   }
   qos.name(service_);
+  // TypeLookup server: answers `rotamag echo`/`hz` for the types nested in a topic type (docs/dds.md "Type lookup").
+  qos.wire_protocol().builtin.typelookup_config.use_server = true;
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_), qos, nullptr,
                                              fdds::StatusMask::none());
   if (participant_ == nullptr) {
