@@ -2,18 +2,21 @@
 #include "dds_introspect.h"
 
 #include <cstdio>
+#include <regex>
 #include <set>
 #include <stdexcept>
 #include <thread>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/log/Log.hpp>
 #include <fastdds/rtps/builtin/data/ParticipantProxyData.h>
 #include <fastdds/rtps/builtin/data/ReaderProxyData.h>
 #include <fastdds/rtps/builtin/data/WriterProxyData.h>
 #include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
 #include <fastdds/rtps/reader/ReaderDiscoveryInfo.h>
 #include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
+#include <fastrtps/types/TypeObjectFactory.h>
 #include <fastrtps/utils/IPLocator.h>
 
 #include "rotamag/dds/node.h"
@@ -42,7 +45,28 @@ std::string guidText(const rtps::GUID_t& guid) {
   return prefixText(guid.guidPrefix) + b;
 }
 
+namespace {
+// Fast DDS 2.9 builds a DynamicType from every complete TypeObject it discovers, for any participant with a
+// listener (PDP::check_and_notify_type_discovery), whether anyone wants it or not. For a sequence whose element
+// is a struct this process has never registered, TypeObjectFactory names the element "UNDEF", looks that name up,
+// gets nullptr and dereferences it (eProsima/Fast-DDS #3296): the monitor would crash on the first Health or
+// PositionGoal writer. Giving "UNDEF" an identifier (octet) lets that unwanted DynamicType be built, wrongly and
+// harmlessly: nothing here uses it; samples are decoded from the TypeObject itself (rotamag/dds/cdr_decode.h).
+// Services avoid the crash by registering every rotamag TypeObject (rotamag/dds/node.cpp); the monitor must not,
+// so that it learns types on the wire and shows types it was not built with.
+void defuseUndefinedElementCrash() {
+  auto* factory = t::TypeObjectFactory::get_instance();
+  if (factory->get_type_identifier("UNDEF") != nullptr) return;
+  t::TypeIdentifier octet;
+  octet._d(t::TK_BYTE);
+  factory->add_type_identifier("UNDEF", &octet);
+  // The unwanted DynamicType's build then logs errors about the kinds it cannot make sense of: not ours to show.
+  eprosima::fastdds::dds::Log::SetCategoryFilter(std::regex("^(?!DYN_TYPES$).*"));
+}
+}  // namespace
+
 Introspection::Introspection() {
+  defuseUndefinedElementCrash();
   domain_ = rotamag::dds::domainFromEnvironment();
   const std::string file = rotamag::dds::profilesFile();
   const std::string profile = rotamag::dds::participantProfile();
@@ -113,7 +137,9 @@ void Introspection::on_participant_discovery(fdds::DomainParticipant*, rtps::Par
       if (p.first() == "fastdds.physical_data.host" && !p.second().empty()) r.host = p.second();
     }
     std::set<std::string> addresses;
-    for (const auto& loc : d.default_locators.unicast) {
+    std::vector<rtps::Locator_t> locators(d.default_locators.unicast.begin(), d.default_locators.unicast.end());
+    locators.insert(locators.end(), d.metatraffic_locators.unicast.begin(), d.metatraffic_locators.unicast.end());
+    for (const auto& loc : locators) {
       if (loc.kind == LOCATOR_KIND_UDPv4) addresses.insert(rtps::IPLocator::toIPv4string(loc));
       else if (loc.kind == LOCATOR_KIND_UDPv6) addresses.insert(rtps::IPLocator::toIPv6string(loc));
       else if (loc.kind == LOCATOR_KIND_SHM) addresses.insert("shm");
@@ -187,7 +213,7 @@ void Introspection::on_type_discovery(fdds::DomainParticipant*, const rtps::Samp
 std::optional<Introspection::TopicType> Introspection::waitForTopicType(const std::string& topic,
                                                                         std::chrono::steady_clock::time_point deadline,
                                                                         std::string* why) {
-  auto last_request = std::chrono::steady_clock::time_point::min();
+  std::optional<std::chrono::steady_clock::time_point> last_request;  // none yet (min() would overflow below)
   std::string reason = "no writer of '" + topic + "' discovered";
   std::unique_lock<std::mutex> l(mutex_);
   while (true) {
@@ -218,7 +244,7 @@ std::optional<Introspection::TopicType> Introspection::waitForTopicType(const st
     }
     const auto now = std::chrono::steady_clock::now();
     if (now >= deadline || rotamag::dds::shutdown::requested()) break;
-    if (!missing.empty() && now - last_request > std::chrono::seconds(1)) {
+    if (!missing.empty() && (!last_request || now - *last_request > std::chrono::seconds(1))) {
       last_request = now;
       l.unlock();  // the reply comes on a Fast DDS thread that takes mutex_
       t::TypeIdentifierSeq ids(missing.begin(), missing.end());

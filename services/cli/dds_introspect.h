@@ -25,7 +25,7 @@ struct ParticipantRecord {
   std::string guid_prefix;
   std::string name;
   std::string host;                    // "host <id hex>"
-  std::vector<std::string> addresses;  // its user-traffic unicast locators (UDP addresses; SHM shown as "shm")
+  std::vector<std::string> addresses;  // its unicast locators, user and discovery traffic (UDP addresses; SHM as "shm")
 };
 
 struct EndpointRecord {

@@ -140,3 +140,14 @@ if(TARGET rotamag-motor-drive)
   rotamag_integration_test(integration_magnet_bench MagnetBench.Ch4ScenarioEndToEnd)
   set_tests_properties(integration_magnet_bench.MagnetBench.Ch4ScenarioEndToEnd PROPERTIES RESOURCE_LOCK stack TIMEOUT 900)
 endif()
+
+# Monitoring (issue 11): the `rotamag` CLI's topics / echo / hz against a publisher in the test (types learnt on
+# the wire: TypeObject in discovery, TypeLookup for nested types).
+add_executable(integration_topic_tools topic_tools_test.cpp)
+target_link_libraries(integration_topic_tools PRIVATE rotamag_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(integration_topic_tools PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/monitor)
+add_dependencies(integration_topic_tools rotamag)
+foreach(t TopicTools.EchoPrintsEveryTypeFieldByField TopicTools.EchoOfAnAbsentTopicTimesOutClearly
+          TopicTools.HzMeasuresAKnownRate TopicTools.TopicsListsThePublisher)
+  rotamag_integration_test(integration_topic_tools ${t})
+endforeach()

@@ -1,0 +1,215 @@
+// The monitoring commands as an operator runs them: the real `rotamag` executable as a child process (stopped by
+// its PID if it overruns) against a publisher in this test on the test's own domain. The publisher uses the
+// generated types (and is a TypeLookup server, as every rotamag participant); the CLI learns the types on the
+// wire. echo: a known sample of every rotamag topic type comes back field by field (rotamag_samples.h builds the
+// expected JSON while filling the sample). hz: a 50 Hz writer measures 50 Hz within 2 %, judged on the RTPS
+// sequence numbers so this machine's scheduling jitter does not enter. topics: the publisher's topic, type and
+// participant are listed.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "rotamag/dds/node.h"
+#include "rotamag_samples.h"
+#include "support/service_process.h"
+
+namespace {
+
+namespace s = rotamag::testing::samples;
+namespace msg = rotamag::msg;
+using namespace std::chrono_literals;
+using rotamag::testing::binDir;
+using rotamag::testing::ddsEnvironment;
+using rotamag::testing::scratchDir;
+
+struct CliResult {
+  int exit_code = -1;  // -signal if killed
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// Runs build/bin/rotamag with `args`, stdout and stderr to files; waits at most `limit`, then SIGKILLs it by PID.
+CliResult runCli(const std::vector<std::string>& args, std::chrono::seconds limit, const std::string& scratch) {
+  static int n = 0;
+  const std::string out = scratch + "/cli" + std::to_string(++n) + ".out", err = scratch + "/cli" + std::to_string(n) + ".err";
+  const std::string exe = binDir() + "/rotamag";
+  const auto env = ddsEnvironment();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    for (const auto& [k, v] : env) setenv(k.c_str(), v.c_str(), 1);
+    const int o = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644), e = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(o, STDOUT_FILENO);
+    dup2(e, STDERR_FILENO);
+    std::vector<char*> argv{const_cast<char*>(exe.c_str())};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(exe.c_str(), argv.data());
+    _exit(127);
+  }
+  CliResult r;
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  int status = 0;
+  while (true) {
+    const pid_t w = waitpid(pid, &status, WNOHANG);
+    if (w == pid) break;
+    if (std::chrono::steady_clock::now() > deadline) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      break;
+    }
+    std::this_thread::sleep_for(20ms);
+  }
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+std::string topicOf(const std::string& type) { return "rotamag/test/" + type; }
+
+// Writes one known sample of every type on its own topic ("state" role: reliable, transient-local, so the echo
+// started afterwards gets it), keeps the writers alive, records the expected JSON.
+struct PublishEveryType {
+  rotamag::dds::Node& node;
+  std::vector<std::shared_ptr<void>> writers;
+  std::map<std::string, nlohmann::json> expected;
+  template <class P>
+  void operator()(const char* name) {
+    typename P::type sample;
+    s::Gen g;
+    g.k = static_cast<int>(expected.size()) * 100;
+    nlohmann::json j = s::fill(sample, g);
+    auto w = std::shared_ptr<rotamag::dds::Writer<typename P::type>>(node.makeWriter<P>(topicOf(name), "state"));
+    ASSERT_TRUE(w->write(sample)) << name;
+    j["header"]["seq"] = sample.header().seq();  // the Node's writer numbers the samples
+    expected[name] = j;
+    writers.push_back(w);
+  }
+};
+
+TEST(TopicTools, EchoPrintsEveryTypeFieldByField) {
+  const std::string scratch = scratchDir("TopicTools.Echo");
+  rotamag::dds::Node node("topic-tools-publisher");
+  PublishEveryType pub{node, {}, {}};
+  s::forEachTopicType(pub);
+  ASSERT_EQ(pub.expected.size(), 21u);
+  for (const auto& [name, expected] : pub.expected) {
+    SCOPED_TRACE(name);
+    const bool yaml = name == "MagnetTask";  // one type through --yaml too (checked below), the rest JSON
+    const auto r = runCli({"echo", topicOf(name), "--count", "1", "--timeout", "30"}, 45s, scratch);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto line = r.out.substr(0, r.out.find('\n'));
+    nlohmann::json got;
+    ASSERT_NO_THROW(got = nlohmann::json::parse(line)) << r.out;
+    EXPECT_EQ(got, expected) << "JSON patch from expected: " << nlohmann::json::diff(expected, got).dump();
+    if (yaml) {
+      const auto y = runCli({"echo", topicOf(name), "--count", "1", "--timeout", "30", "--yaml"}, 45s, scratch);
+      ASSERT_EQ(y.exit_code, 0) << y.err;
+      EXPECT_NE(y.out.find("placement: \"PLACEMENT_FIXED_AXIS\""), std::string::npos) << y.out;
+      EXPECT_NE(y.out.find("frame_id: \"" + expected["header"]["frame_id"].get<std::string>() + "\""), std::string::npos)
+          << y.out;
+    }
+  }
+}
+
+TEST(TopicTools, EchoOfAnAbsentTopicTimesOutClearly) {
+  const std::string scratch = scratchDir("TopicTools.Absent");
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = runCli({"echo", "rotamag/test/nobody", "--count", "1", "--timeout", "2"}, 20s, scratch);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("no writer of 'rotamag/test/nobody'"), std::string::npos) << r.err;
+  EXPECT_LT(took, 10.0);  // bounded by --timeout (2 s) plus start-up
+}
+
+TEST(TopicTools, HzMeasuresAKnownRate) {
+  const std::string scratch = scratchDir("TopicTools.Hz");
+  rotamag::dds::Node node("topic-tools-50hz");
+  auto w = node.makeWriter<msg::CoilStatePubSubType>("rotamag/test/hz", "stream");
+  std::atomic<bool> stop{false};
+  // 50 Hz on absolute deadlines: over the window the writer's own rate is 50 Hz whatever a single wake-up does.
+  std::thread writer([&] {
+    auto next = std::chrono::steady_clock::now();
+    msg::CoilState st;
+    while (!stop) {
+      st.header().stamp_ns(0);
+      w->write(st);
+      next += 20ms;
+      std::this_thread::sleep_until(next);
+    }
+  });
+  const auto r = runCli({"hz", "rotamag/test/hz", "--window", "5", "--timeout", "30", "--json"}, 60s, scratch);
+  stop = true;
+  writer.join();
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["writers"].size(), 1u) << r.out;
+  const auto& wr = j["writers"][0];
+  const double rate = wr["rate_hz"].get<double>();
+  std::printf("hz: rate %.4f Hz (sequence numbers), received %.4f Hz, jitter %.3f ms, %d samples, %d lost\n", rate,
+              wr["received_hz"].get<double>(), wr["jitter_s"].get<double>() * 1e3, wr["samples"].get<int>(),
+              wr["lost"].get<int>());
+  EXPECT_NEAR(rate, 50.0, 1.0);  // 2 %
+  EXPECT_EQ(j["type"], "rotamag::msg::CoilState");
+  // Internally consistent: every sequence number in the window was received or counted lost.
+  EXPECT_EQ(wr["samples"].get<uint64_t>() + wr["lost"].get<uint64_t>(),
+            wr["last_sequence"].get<uint64_t>() - wr["first_sequence"].get<uint64_t>() + 1);
+  // ~250 samples in 5 s; a loaded machine may lose a few on the best-effort stream, not most.
+  EXPECT_GT(wr["samples"].get<int>(), 200);
+}
+
+TEST(TopicTools, TopicsListsThePublisher) {
+  const std::string scratch = scratchDir("TopicTools.Topics");
+  rotamag::dds::Node node("topic-tools-lister");
+  auto w = node.makeWriter<msg::DriveStatusPubSubType>("rotamag/test/topics", "state");
+  auto rd = node.makeReader<msg::VelocityCommandPubSubType>("rotamag/test/topics_in", "command");
+  const auto r = runCli({"topics", "--wait", "3", "--json"}, 30s, scratch);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  std::string host;
+  for (const auto& p : j["participants"]) {
+    if (p["name"] == "topic-tools-lister") host = p["host"].get<std::string>();
+  }
+  ASSERT_FALSE(host.empty()) << r.out;
+  bool writer_seen = false, reader_seen = false;
+  for (const auto& t : j["topics"]) {
+    if (t["name"] == "rotamag/test/topics") {
+      EXPECT_EQ(t["types"], nlohmann::json::array({"rotamag::msg::DriveStatus"}));
+      EXPECT_EQ(t["hosts"][host]["writers"], 1);
+      writer_seen = true;
+    }
+    if (t["name"] == "rotamag/test/topics_in") {
+      EXPECT_EQ(t["types"], nlohmann::json::array({"rotamag::msg::VelocityCommand"}));
+      EXPECT_EQ(t["hosts"][host]["readers"], 1);
+      reader_seen = true;
+    }
+  }
+  EXPECT_TRUE(writer_seen) << r.out;
+  EXPECT_TRUE(reader_seen) << r.out;
+  // The node's health writer is there too: every service publishes rotamag/health.
+  const auto text = runCli({"topics", "--wait", "3"}, 30s, scratch);
+  EXPECT_EQ(text.exit_code, 0);
+  EXPECT_NE(text.out.find("rotamag/test/topics"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("topic-tools-lister"), std::string::npos) << text.out;
+}
+
+}  // namespace
