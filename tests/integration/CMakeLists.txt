@@ -147,7 +147,8 @@ add_executable(integration_topic_tools topic_tools_test.cpp)
 target_link_libraries(integration_topic_tools PRIVATE rotamag_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
 target_include_directories(integration_topic_tools PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/monitor)
 add_dependencies(integration_topic_tools rotamag)
-foreach(t TopicTools.EchoPrintsEveryTypeFieldByField TopicTools.EchoOfAnAbsentTopicTimesOutClearly
+foreach(t TopicTools.EchoPrintsEveryTypeFieldByField TopicTools.EchoOverUdpOnlyFromAnotherProcess
+          TopicTools.EchoOfAnAbsentTopicTimesOutClearly
           TopicTools.HzMeasuresAKnownRate TopicTools.TopicsListsThePublisher)
   rotamag_integration_test(integration_topic_tools ${t})
 endforeach()

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <regex>
 #include <sstream>
 #include <thread>
 #include <vector>
@@ -47,24 +48,40 @@ std::string slurp(const std::string& path) {
   return ss.str();
 }
 
-// Runs build/bin/rotamag with `args`, stdout and stderr to files; waits at most `limit`, then SIGKILLs it by PID.
-CliResult runCli(const std::vector<std::string>& args, std::chrono::seconds limit, const std::string& scratch) {
+// Runs build/bin/rotamag with `args` (environment: this process's, then ddsEnvironment(), then `extra_env`),
+// stdout and stderr to files; waits at most `limit`, then SIGKILLs it by PID. Everything the child needs is
+// prepared before fork(): this process has DDS threads, so the child may only exec.
+CliResult runCli(const std::vector<std::string>& args, std::chrono::seconds limit, const std::string& scratch,
+                 const std::map<std::string, std::string>& extra_env = {}) {
   static int n = 0;
   const std::string out = scratch + "/cli" + std::to_string(++n) + ".out", err = scratch + "/cli" + std::to_string(n) + ".err";
   const std::string exe = binDir() + "/rotamag";
-  const auto env = ddsEnvironment();
+  std::map<std::string, std::string> env;
+  for (char** e = environ; e && *e; ++e) {
+    const std::string kv(*e);
+    const auto eq = kv.find('=');
+    if (eq != std::string::npos) env[kv.substr(0, eq)] = kv.substr(eq + 1);
+  }
+  for (const auto& [k, v] : ddsEnvironment()) env[k] = v;
+  for (const auto& [k, v] : extra_env) env[k] = v;
+  std::vector<std::string> env_strings;
+  for (const auto& [k, v] : env) env_strings.push_back(k + "=" + v);
+  std::vector<char*> envp, argv{const_cast<char*>(exe.c_str())};
+  for (auto& kv : env_strings) envp.push_back(kv.data());
+  envp.push_back(nullptr);
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const int o = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int e = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   const pid_t pid = fork();
   if (pid == 0) {
-    for (const auto& [k, v] : env) setenv(k.c_str(), v.c_str(), 1);
-    const int o = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644), e = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(o, STDOUT_FILENO);
     dup2(e, STDERR_FILENO);
-    std::vector<char*> argv{const_cast<char*>(exe.c_str())};
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(exe.c_str(), argv.data());
+    execve(exe.c_str(), argv.data(), envp.data());
     _exit(127);
   }
+  close(o);
+  close(e);
   CliResult r;
   const auto deadline = std::chrono::steady_clock::now() + limit;
   int status = 0;
@@ -129,6 +146,62 @@ TEST(TopicTools, EchoPrintsEveryTypeFieldByField) {
           << y.out;
     }
   }
+}
+
+// As between two hosts: no shared-memory transport (the profiles copied without it), so discovery, TypeLookup and
+// samples all go over UDP. The publisher is a real rotamag program, `rotamag velocity`, run as a process: its
+// health (a type with a sequence of structs) and, once `echo` subscribes, its velocity command.
+TEST(TopicTools, EchoOverUdpOnlyFromAnotherProcess) {
+  const std::string scratch = scratchDir("TopicTools.Udp");
+  std::string profiles = slurp(rotamag::testing::sourceDir() + "/deploy/dds/rotamag_profiles.xml");
+  // Out of every participant's user transports (the descriptor itself stays defined, unused).
+  const std::regex shm_user("(<userTransports>\\s*)<transport_id>rotamag\\.shm</transport_id>");
+  const std::string udp_only = std::regex_replace(profiles, shm_user, "$1");
+  ASSERT_NE(udp_only, profiles);
+  ASSERT_FALSE(std::regex_search(udp_only, shm_user));
+  profiles = udp_only;
+  const std::string udp_profiles = scratch + "/udp_only_profiles.xml";
+  std::ofstream(udp_profiles) << profiles;
+  auto env = ddsEnvironment();
+  env["ROTAMAG_DDS_PROFILES"] = udp_profiles;
+  rotamag::testing::ServiceProcess publisher(
+      "velocity", {binDir() + "/rotamag", "velocity", "0.001", "-0.002", "0.003", "--device", "udp-dev", "--wait", "60"},
+      env, scratch + "/velocity.log");
+
+  const auto health = runCli({"echo", "rotamag/health", "--count", "1", "--timeout", "30"}, 45s, scratch,
+                             {{"ROTAMAG_DDS_PROFILES", udp_profiles}});
+  ASSERT_EQ(health.exit_code, 0) << health.err;
+  const auto h = nlohmann::json::parse(health.out.substr(0, health.out.find('\n')));
+  EXPECT_EQ(h["service"], "rotamag-cli");
+  EXPECT_EQ(h["pid"], publisher.pid());
+  EXPECT_EQ(h["state"].get<std::string>().rfind("HEALTH_", 0), 0u) << h;
+  EXPECT_TRUE(h["counters"].is_array());
+
+  // The publisher offers UDP locators only (as a peer on another host would).
+  const auto topics = runCli({"topics", "--wait", "2", "--json"}, 30s, scratch, {{"ROTAMAG_DDS_PROFILES", udp_profiles}});
+  ASSERT_EQ(topics.exit_code, 0) << topics.err;
+  bool publisher_listed = false;
+  const auto listed = nlohmann::json::parse(topics.out);
+  for (const auto& p : listed["participants"]) {
+    if (p["name"] != "rotamag-cli") continue;
+    publisher_listed = true;
+    EXPECT_EQ(p["addresses"], nlohmann::json::array({"127.0.0.1"})) << p;
+  }
+  EXPECT_TRUE(publisher_listed) << topics.out;
+
+  const auto velocity = runCli({"echo", "rotamag/device/velocity_command", "--count", "1", "--timeout", "30"}, 45s,
+                               scratch, {{"ROTAMAG_DDS_PROFILES", udp_profiles}});
+  ASSERT_EQ(velocity.exit_code, 0) << velocity.err;
+  const auto v = nlohmann::json::parse(velocity.out.substr(0, velocity.out.find('\n')));
+  EXPECT_EQ(v["device_id"], "udp-dev");
+  EXPECT_EQ(v["velocity"], (nlohmann::json{{"x", 0.001}, {"y", -0.002}, {"z", 0.003}}));
+  EXPECT_EQ(v["header"]["seq"], 1);
+  // `rotamag velocity` exits by itself once its command is delivered (300 ms after the write).
+  const auto exit_deadline = std::chrono::steady_clock::now() + 10s;
+  while (publisher.running() && std::chrono::steady_clock::now() < exit_deadline) std::this_thread::sleep_for(50ms);
+  EXPECT_FALSE(publisher.running());
+  EXPECT_EQ(publisher.stop(), 0) << publisher.logTail();
+  EXPECT_NE(slurp(scratch + "/velocity.log").find("sent velocity command"), std::string::npos);
 }
 
 TEST(TopicTools, EchoOfAnAbsentTopicTimesOutClearly) {
