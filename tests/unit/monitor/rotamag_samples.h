@@ -93,8 +93,8 @@ inline json fill(msg::CameraFrame& s, Gen& g) {
   ROTAMAG_F(s, j, height, g.u32());
   ROTAMAG_F(s, j, encoding, g.s(16));
   ROTAMAG_F(s, j, exposure_time, g.d());
-  std::vector<uint8_t> data;
-  for (int i = 0; i < 301; ++i) data.push_back(static_cast<uint8_t>((i * 37 + g.k) & 0xff));
+  std::vector<uint8_t> data;  // a full 640x480 mono8 frame (307 kB: fragmented on the wire)
+  for (int i = 0; i < 640 * 480; ++i) data.push_back(static_cast<uint8_t>((i * 37 + i / 640 + g.k) & 0xff));
   ROTAMAG_F(s, j, data, data);
   return j;
 }
