@@ -31,7 +31,10 @@ int runHz(const HzOptions& o) {
   std::optional<Clock::time_point> window_end;
   const auto window = std::chrono::milliseconds(static_cast<int64_t>(o.window_s * 1000));
   {
-    RawTopicReader reader(dds, o.topic, *type, [&](const RawSample&, const eprosima::fastdds::dds::SampleInfo& info) {
+    // Volatile: a latched sample delivered on joining would count as an arrival and distort the intervals.
+    Introspection::TopicType live = *type;
+    live.transient_local = false;
+    RawTopicReader reader(dds, o.topic, live, [&](const RawSample&, const eprosima::fastdds::dds::SampleInfo& info) {
       std::lock_guard<std::mutex> l(m);
       if (!window_end) window_end = Clock::now() + window;
       if (Clock::now() > *window_end) return;
