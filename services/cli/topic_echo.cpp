@@ -30,8 +30,15 @@ int runEcho(const EchoOptions& o) {
   std::mutex m;
   std::condition_variable cv;
   std::deque<RawSample> queue;
+  // Printing a large sample (a camera frame is ~1 MB of JSON) can be slower than the topic: keep the newest.
+  constexpr size_t kQueueBound = 64;
+  size_t dropped = 0;
   RawTopicReader reader(dds, o.topic, *type, [&](const RawSample& s, const auto&) {
     std::lock_guard<std::mutex> l(m);
+    if (queue.size() >= kQueueBound) {
+      queue.pop_front();
+      ++dropped;
+    }
     queue.push_back(s);
     cv.notify_all();
   });
@@ -39,8 +46,8 @@ int runEcho(const EchoOptions& o) {
   int printed = 0;
   std::unique_lock<std::mutex> l(m);
   while (o.count == 0 || printed < o.count) {
+    if (std::chrono::steady_clock::now() >= deadline || rotamag::dds::shutdown::requested()) break;
     if (queue.empty()) {
-      if (std::chrono::steady_clock::now() >= deadline || rotamag::dds::shutdown::requested()) break;
       cv.wait_until(l, std::min(deadline, std::chrono::steady_clock::now() + std::chrono::milliseconds(100)));
       continue;
     }
@@ -62,6 +69,10 @@ int runEcho(const EchoOptions& o) {
     }
     ++printed;
     l.lock();
+  }
+  if (dropped > 0) {
+    std::cerr << "rotamag echo: " << dropped << " sample(s) of '" << o.topic << "' not printed (output slower than "
+              << "the topic)" << std::endl;
   }
   if (printed == 0 || (o.count > 0 && printed < o.count)) {
     std::cerr << "rotamag echo: " << printed << " sample(s) of '" << o.topic << "' within " << o.timeout_s << " s"
