@@ -148,6 +148,7 @@ target_link_libraries(integration_topic_tools PRIVATE rotamag_test_support GTest
 target_include_directories(integration_topic_tools PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/monitor)
 add_dependencies(integration_topic_tools rotamag)
 foreach(t TopicTools.EchoPrintsEveryTypeFieldByField TopicTools.EchoOverUdpOnlyFromAnotherProcess
+          TopicTools.EchoAcrossTwoNetworkNamespaces
           TopicTools.EchoOfAnAbsentTopicTimesOutClearly
           TopicTools.HzMeasuresAKnownRate TopicTools.TopicsListsThePublisher)
   rotamag_integration_test(integration_topic_tools ${t})

@@ -52,7 +52,8 @@ std::string slurp(const std::string& path) {
 // stdout and stderr to files; waits at most `limit`, then SIGKILLs it by PID. Everything the child needs is
 // prepared before fork(): this process has DDS threads, so the child may only exec.
 CliResult runCli(const std::vector<std::string>& args, std::chrono::seconds limit, const std::string& scratch,
-                 const std::map<std::string, std::string>& extra_env = {}) {
+                 const std::map<std::string, std::string>& extra_env = {},
+                 const std::vector<std::string>& prefix = {}) {
   static int n = 0;
   const std::string out = scratch + "/cli" + std::to_string(++n) + ".out", err = scratch + "/cli" + std::to_string(n) + ".err";
   const std::string exe = binDir() + "/rotamag";
@@ -66,7 +67,9 @@ CliResult runCli(const std::vector<std::string>& args, std::chrono::seconds limi
   for (const auto& [k, v] : extra_env) env[k] = v;
   std::vector<std::string> env_strings;
   for (const auto& [k, v] : env) env_strings.push_back(k + "=" + v);
-  std::vector<char*> envp, argv{const_cast<char*>(exe.c_str())};
+  std::vector<char*> envp, argv;
+  for (const auto& a : prefix) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(const_cast<char*>(exe.c_str()));
   for (auto& kv : env_strings) envp.push_back(kv.data());
   envp.push_back(nullptr);
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -77,7 +80,7 @@ CliResult runCli(const std::vector<std::string>& args, std::chrono::seconds limi
   if (pid == 0) {
     dup2(o, STDOUT_FILENO);
     dup2(e, STDERR_FILENO);
-    execve(exe.c_str(), argv.data(), envp.data());
+    execve(argv[0], argv.data(), envp.data());
     _exit(127);
   }
   close(o);
@@ -148,18 +151,58 @@ TEST(TopicTools, EchoPrintsEveryTypeFieldByField) {
   }
 }
 
+// The shipped profiles with the SHM transport taken out of every participant's user transports (the descriptor
+// stays defined, unused): what a peer on another host can use.
+std::string udpOnlyProfiles() {
+  const std::string profiles = slurp(rotamag::testing::sourceDir() + "/deploy/dds/rotamag_profiles.xml");
+  const std::regex shm_user("(<userTransports>\\s*)<transport_id>rotamag\\.shm</transport_id>");
+  const std::string udp_only = std::regex_replace(profiles, shm_user, "$1");
+  if (udp_only == profiles || std::regex_search(udp_only, shm_user)) throw std::runtime_error("SHM not removed");
+  return udp_only;
+}
+
+int shell(const std::string& cmd) { return std::system((cmd + " >/dev/null 2>&1").c_str()); }
+
+// Two "hosts": network namespaces joined by a veth pair (10.231.P.1 and .2/24, P from this PID), nothing else
+// between them. Removed on destruction.
+struct TwoHosts {
+  std::string a, b, ip_a, ip_b;
+  bool ok = false;
+  TwoHosts() {
+    const int p = static_cast<int>(getpid() % 200) + 20;
+    a = "i11e_a_" + std::to_string(getpid());
+    b = "i11e_b_" + std::to_string(getpid());
+    ip_a = "10.231." + std::to_string(p) + ".1";
+    ip_b = "10.231." + std::to_string(p) + ".2";
+    const std::string va = "i11va" + std::to_string(getpid() % 100000), vb = "i11vb" + std::to_string(getpid() % 100000);
+    ok = shell("ip netns add " + a) == 0 && shell("ip netns add " + b) == 0 &&
+         shell("ip link add " + va + " type veth peer name " + vb) == 0 &&
+         shell("ip link set " + va + " netns " + a) == 0 && shell("ip link set " + vb + " netns " + b) == 0 &&
+         shell("ip -n " + a + " addr add " + ip_a + "/24 dev " + va) == 0 &&
+         shell("ip -n " + b + " addr add " + ip_b + "/24 dev " + vb) == 0 &&
+         shell("ip -n " + a + " link set " + va + " up") == 0 && shell("ip -n " + b + " link set " + vb + " up") == 0 &&
+         shell("ip -n " + a + " link set lo up") == 0 && shell("ip -n " + b + " link set lo up") == 0;
+  }
+  ~TwoHosts() {
+    shell("ip netns del " + a);  // takes the veth pair with it
+    shell("ip netns del " + b);
+  }
+  // This host's profiles: unicast discovery to the other host, every locator on this host's address.
+  static std::string profiles(const std::string& own, const std::string& peer) {
+    std::string x = udpOnlyProfiles();
+    const std::regex peer_address("(<initialPeersList>\\s*<locator>\\s*<udpv4>\\s*<address>)127\\.0\\.0\\.1");
+    x = std::regex_replace(x, peer_address, "$1PEER_ADDRESS");  // "$1" + "10.…" would name group 11
+    x = std::regex_replace(x, std::regex("127\\.0\\.0\\.1"), own);
+    return std::regex_replace(x, std::regex("PEER_ADDRESS"), peer);
+  }
+};
+
 // As between two hosts: no shared-memory transport (the profiles copied without it), so discovery, TypeLookup and
 // samples all go over UDP. The publisher is a real rotamag program, `rotamag velocity`, run as a process: its
 // health (a type with a sequence of structs) and, once `echo` subscribes, its velocity command.
 TEST(TopicTools, EchoOverUdpOnlyFromAnotherProcess) {
   const std::string scratch = scratchDir("TopicTools.Udp");
-  std::string profiles = slurp(rotamag::testing::sourceDir() + "/deploy/dds/rotamag_profiles.xml");
-  // Out of every participant's user transports (the descriptor itself stays defined, unused).
-  const std::regex shm_user("(<userTransports>\\s*)<transport_id>rotamag\\.shm</transport_id>");
-  const std::string udp_only = std::regex_replace(profiles, shm_user, "$1");
-  ASSERT_NE(udp_only, profiles);
-  ASSERT_FALSE(std::regex_search(udp_only, shm_user));
-  profiles = udp_only;
+  const std::string profiles = udpOnlyProfiles();
   const std::string udp_profiles = scratch + "/udp_only_profiles.xml";
   std::ofstream(udp_profiles) << profiles;
   auto env = ddsEnvironment();
@@ -202,6 +245,52 @@ TEST(TopicTools, EchoOverUdpOnlyFromAnotherProcess) {
   EXPECT_FALSE(publisher.running());
   EXPECT_EQ(publisher.stop(), 0) << publisher.logTail();
   EXPECT_NE(slurp(scratch + "/velocity.log").find("sent velocity command"), std::string::npos);
+}
+
+// As between two machines: two network namespaces, a veth pair, UDP only. `rotamag velocity` on host A, the
+// monitor on host B: topics sees A's participant at A's address, echo decodes A's health (types over TypeLookup
+// across the link) and the velocity command.
+TEST(TopicTools, EchoAcrossTwoNetworkNamespaces) {
+  if (geteuid() != 0) GTEST_SKIP() << "needs root for network namespaces (ip netns)";
+  TwoHosts hosts;
+  if (!hosts.ok) GTEST_SKIP() << "cannot create network namespaces and a veth pair here (ip netns / ip link failed)";
+  const std::string scratch = scratchDir("TopicTools.Netns");
+  const std::string profiles_a = scratch + "/host_a.xml", profiles_b = scratch + "/host_b.xml";
+  std::ofstream(profiles_a) << TwoHosts::profiles(hosts.ip_a, hosts.ip_b);
+  std::ofstream(profiles_b) << TwoHosts::profiles(hosts.ip_b, hosts.ip_a);
+  ASSERT_EQ(slurp(profiles_b).find("127.0.0.1"), std::string::npos);
+  auto env = ddsEnvironment();
+  env["ROTAMAG_DDS_PROFILES"] = profiles_a;
+  rotamag::testing::ServiceProcess publisher(
+      "velocity", {"/usr/sbin/ip", "netns", "exec", hosts.a, binDir() + "/rotamag", "velocity", "0.004", "0.005",
+                   "-0.006", "--device", "far-dev", "--wait", "60"},
+      env, scratch + "/velocity.log");
+  const std::vector<std::string> on_b = {"/usr/sbin/ip", "netns", "exec", hosts.b};
+  const std::map<std::string, std::string> env_b = {{"ROTAMAG_DDS_PROFILES", profiles_b}};
+
+  const auto topics = runCli({"topics", "--wait", "3", "--json"}, 30s, scratch, env_b, on_b);
+  ASSERT_EQ(topics.exit_code, 0) << topics.err;
+  const auto listed = nlohmann::json::parse(topics.out);
+  bool publisher_listed = false;
+  for (const auto& p : listed["participants"]) {
+    if (p["name"] != "rotamag-cli") continue;
+    publisher_listed = true;
+    EXPECT_EQ(p["addresses"], nlohmann::json::array({hosts.ip_a})) << p;
+  }
+  EXPECT_TRUE(publisher_listed) << topics.out << topics.err;
+
+  const auto health = runCli({"echo", "rotamag/health", "--count", "1", "--timeout", "30"}, 45s, scratch, env_b, on_b);
+  ASSERT_EQ(health.exit_code, 0) << health.err;
+  const auto h = nlohmann::json::parse(health.out.substr(0, health.out.find('\n')));
+  EXPECT_EQ(h["service"], "rotamag-cli");
+  EXPECT_EQ(h["pid"], publisher.pid());
+
+  const auto velocity =
+      runCli({"echo", "rotamag/device/velocity_command", "--count", "1", "--timeout", "30"}, 45s, scratch, env_b, on_b);
+  ASSERT_EQ(velocity.exit_code, 0) << velocity.err;
+  const auto v = nlohmann::json::parse(velocity.out.substr(0, velocity.out.find('\n')));
+  EXPECT_EQ(v["device_id"], "far-dev");
+  EXPECT_EQ(v["velocity"], (nlohmann::json{{"x", 0.004}, {"y", 0.005}, {"z", -0.006}}));
 }
 
 TEST(TopicTools, EchoOfAnAbsentTopicTimesOutClearly) {
