@@ -116,20 +116,58 @@ class Decoder {
     if (bound != 0 && count > bound) {
       fail(path, "sequence of " + std::to_string(count) + " elements exceeds its bound " + std::to_string(bound));
     }
-    if (count > size_ - pos_ && element._d() != t::EK_COMPLETE) {  // every element takes at least one byte
-      fail(path, "sequence claims " + std::to_string(count) + " elements, more than the bytes left");
-    }
+    return elements(element, count, path);
+  }
+
+  // `count` consecutive elements. Runs of fixed-size numbers (an image's octets, a matrix's doubles) are checked
+  // for room once and read in a tight loop, without an element path each.
+  Json elements(const t::TypeIdentifier& element, uint32_t count, const std::string& path) {
     Json out = Json::array();
+    if (count > 0 && numericRun(element._d(), count, out.get_ref<Json::array_t&>(), path)) return out;
+    if (count > size_ - pos_ && element._d() != t::EK_COMPLETE) {  // every element takes at least one byte
+      fail(path, std::to_string(count) + " elements claimed, more than the bytes left");
+    }
     for (uint32_t i = 0; i < count; ++i) out.push_back(value(element, path + "[" + std::to_string(i) + "]"));
     return out;
   }
 
+  template <class T, class As>
+  void run(uint32_t count, Json::array_t& out, const std::string& path) {
+    align(sizeof(T));
+    need(static_cast<size_t>(count) * sizeof(T), path);
+    out.reserve(count);
+    for (uint32_t i = 0; i < count; ++i) {
+      uint8_t bytes[sizeof(T)];
+      std::memcpy(bytes, data_ + pos_, sizeof(T));
+      if (swap_) std::reverse(bytes, bytes + sizeof(T));
+      T v;
+      std::memcpy(&v, bytes, sizeof(T));
+      out.emplace_back(static_cast<As>(v));
+      pos_ += sizeof(T);
+    }
+  }
+
+  bool numericRun(t::octet kind, uint32_t count, Json::array_t& out, const std::string& path) {
+    switch (kind) {
+      case t::TK_BYTE: run<uint8_t, uint64_t>(count, out, path); return true;
+      case t::TK_INT16: run<int16_t, int64_t>(count, out, path); return true;
+      case t::TK_UINT16: run<uint16_t, uint64_t>(count, out, path); return true;
+      case t::TK_INT32: run<int32_t, int64_t>(count, out, path); return true;
+      case t::TK_UINT32: run<uint32_t, uint64_t>(count, out, path); return true;
+      case t::TK_INT64: run<int64_t, int64_t>(count, out, path); return true;
+      case t::TK_UINT64: run<uint64_t, uint64_t>(count, out, path); return true;
+      case t::TK_FLOAT32: run<float, double>(count, out, path); return true;
+      case t::TK_FLOAT64: run<double, double>(count, out, path); return true;
+      default: return false;  // booleans (checked per byte), chars, strings, structs: element by element
+    }
+  }
+
   Json array(const t::TypeIdentifier& element, const std::vector<uint32_t>& bounds, size_t dim,
              const std::string& path) {
+    if (dim + 1 == bounds.size()) return elements(element, bounds[dim], path);
     Json out = Json::array();
     for (uint32_t i = 0; i < bounds[dim]; ++i) {
-      const std::string p = path + "[" + std::to_string(i) + "]";
-      out.push_back(dim + 1 < bounds.size() ? array(element, bounds, dim + 1, p) : value(element, p));
+      out.push_back(array(element, bounds, dim + 1, path + "[" + std::to_string(i) + "]"));
     }
     return out;
   }
