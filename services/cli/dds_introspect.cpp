@@ -214,6 +214,7 @@ std::optional<Introspection::TopicType> Introspection::waitForTopicType(const st
                                                                         std::chrono::steady_clock::time_point deadline,
                                                                         std::string* why) {
   std::optional<std::chrono::steady_clock::time_point> last_request;  // none yet (min() would overflow below)
+  std::set<std::string> requested;                                    // TypeLibrary::hashKey of ids asked for
   std::string reason = "no writer of '" + topic + "' discovered";
   std::unique_lock<std::mutex> l(mutex_);
   while (true) {
@@ -244,7 +245,11 @@ std::optional<Introspection::TopicType> Introspection::waitForTopicType(const st
     }
     const auto now = std::chrono::steady_clock::now();
     if (now >= deadline || rotamag::dds::shutdown::requested()) break;
-    if (!missing.empty() && (!last_request || now - *last_request > std::chrono::seconds(1))) {
+    // Ask at once for identifiers not asked for yet (the next nesting level after a reply), and again for all
+    // of them every second (a request sent before the TypeLookup endpoints matched is lost).
+    bool fresh = false;
+    for (const auto& id : missing) fresh = requested.insert(rotamag::dds::TypeLibrary::hashKey(id)).second || fresh;
+    if (!missing.empty() && (fresh || !last_request || now - *last_request > std::chrono::seconds(1))) {
       last_request = now;
       l.unlock();  // the reply comes on a Fast DDS thread that takes mutex_
       t::TypeIdentifierSeq ids(missing.begin(), missing.end());
