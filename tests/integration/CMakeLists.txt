@@ -154,3 +154,17 @@ foreach(t TopicTools.EchoPrintsEveryTypeFieldByField TopicTools.EchoOverUdpOnlyF
           TopicTools.HzMeasuresAKnownRate TopicTools.TopicsListsThePublisher)
   rotamag_integration_test(integration_topic_tools ${t})
 endforeach()
+
+# Fault matrix (issue 12, docs/reliability.md): one service SIGKILLed in a paced closed loop, time to safe,
+# restart, defined state. Paced stacks with bounds on mechanisms, not on wall-clock precision; they take turns
+# with the other stacks. The full matrix is DISABLED_AllServices (a bench).
+if(TARGET rotamag-localization)
+  add_executable(integration_fault_matrix fault_matrix_test.cpp)
+  target_link_libraries(integration_fault_matrix PRIVATE rotamag_test_support GTest::gtest_main)
+  add_dependencies(integration_fault_matrix rotamag-plant-sim rotamag-coil-drive rotamag-field-planner
+                   rotamag-localization)
+  foreach(t FaultMatrix.PlannerKilledDuringHover FaultMatrix.DriveKilledDuringHover)
+    rotamag_integration_test(integration_fault_matrix ${t})
+    set_tests_properties(integration_fault_matrix.${t} PROPERTIES RESOURCE_LOCK stack)
+  endforeach()
+endif()

@@ -108,15 +108,19 @@ TEST(MotorDriveProcess, FollowsSetpointsAndRetractsWhenTheStreamStops) {
   EXPECT_LT((pos(*c) - work).norm(), 1e-9) << drive.logTail();
   EXPECT_DOUBLE_EQ(c->spin_rate(), 30.0);
   EXPECT_TRUE(c->enabled());
-  // Commands come at the loop rate (1 kHz; best-effort, loaded machine: at least half).
+  // Commands come at the loop rate (1 kHz; loaded machine: at least half), counted by the drive's sequence numbers
+  // (what it wrote), not by what this test's best-effort reader kept up with; it must still get a share of them.
   {
     const size_t n0 = log.size();
+    const uint64_t seq0 = log.latest()->header().seq();
     const double t1 = seconds();
     while (seconds() - t1 < 1.0) {  // still streaming: the setpoints are the heartbeat
       send(work, 30.0);
       std::this_thread::sleep_for(20ms);
     }
-    EXPECT_GT(log.size() - n0, 500u);
+    const double span = seconds() - t1;
+    EXPECT_GT(static_cast<double>(log.latest()->header().seq() - seq0) / span, 500.0);
+    EXPECT_GT(log.size() - n0, 100u);
   }
 
   // Into the device's space: rejected, counted, nothing changes.

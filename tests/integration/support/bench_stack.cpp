@@ -145,22 +145,22 @@ BenchStack::BenchStack(StackOptions options) : opt_(std::move(options)) {
   } else {
     env["ROTAMAG_CLOCK"] = "wall";
   }
+  argv_["plant"] = plant_argv;
+  // --realtime: SCHED_FIFO for the 1 kHz loop where permitted (else normal scheduling, logged). A starved
+  // drive holds its output and the swimmer stops being propelled: with the test machine's other work on the
+  // same two cores, that, not the code, decided the hover tests (docs/decisions.md "Tests").
+  argv_["drive"] = {bin + "/rotamag-coil-drive", "--config", drive_yaml, "--coils", (config_dir / "coils.yaml").string(),
+                    "--realtime"};
   plant_ = std::make_unique<ServiceProcess>("plant", plant_argv, env, scratch_ + "/plant.log");
-  drive_ = std::make_unique<ServiceProcess>(
-      "drive",
-      // --realtime: SCHED_FIFO for the 1 kHz loop where permitted (else normal scheduling, logged). A starved
-      // drive holds its output and the swimmer stops being propelled: with the test machine's other work on the
-      // same two cores, that, not the code, decided the hover tests (docs/decisions.md "Tests").
-      std::vector<std::string>{bin + "/rotamag-coil-drive", "--config", drive_yaml, "--coils",
-                               (config_dir / "coils.yaml").string(), "--realtime"},
-      env, scratch_ + "/drive.log");
+  drive_ = std::make_unique<ServiceProcess>("drive", argv_["drive"], env, scratch_ + "/drive.log");
   env_ = env;
   if (opt_.start_planner) startPlanner();
 
-  if (opt_.start_localization)
-    localization_ = std::make_unique<ServiceProcess>(
-        "localization", std::vector<std::string>{bin + "/rotamag-localization", "--config", localization_yaml}, env,
-        scratch_ + "/localization.log");
+  if (opt_.start_localization) {
+    argv_["localization"] = {bin + "/rotamag-localization", "--config", localization_yaml};
+    localization_ = std::make_unique<ServiceProcess>("localization", argv_["localization"], env,
+                                                     scratch_ + "/localization.log");
+  }
 
   for (const auto& [k, v] : env) setenv(k.c_str(), v.c_str(), 1);
   node_ = std::make_unique<dds::Node>("integration-test");
@@ -225,9 +225,28 @@ void BenchStack::advance(double seconds) {
 }
 
 void BenchStack::startPlanner() {
-  planner_ = std::make_unique<ServiceProcess>(
-      "planner", std::vector<std::string>{binDir() + "/rotamag-field-planner", "--config", planner_yaml_}, env_,
-      scratch_ + "/planner.log");
+  argv_["planner"] = {binDir() + "/rotamag-field-planner", "--config", planner_yaml_};
+  planner_ = std::make_unique<ServiceProcess>("planner", argv_["planner"], env_, scratch_ + "/planner.log");
+}
+
+ServiceProcess* BenchStack::service(const std::string& name) {
+  if (name == "plant") return plant_.get();
+  if (name == "drive") return drive_.get();
+  if (name == "planner") return planner_.get();
+  if (name == "localization") return localization_.get();
+  throw std::invalid_argument("BenchStack: no service '" + name + "'");
+}
+
+void BenchStack::restart(const std::string& name) {
+  std::unique_ptr<ServiceProcess>* slot = name == "plant"          ? &plant_
+                                          : name == "drive"        ? &drive_
+                                          : name == "planner"      ? &planner_
+                                          : name == "localization" ? &localization_
+                                                                   : nullptr;
+  if (slot == nullptr || argv_.count(name) == 0) throw std::invalid_argument("BenchStack: cannot restart '" + name + "'");
+  if (*slot) (*slot)->stop();
+  const std::string log = scratch_ + "/" + name + ".restart" + std::to_string(++restarts_) + ".log";
+  *slot = std::make_unique<ServiceProcess>(name, argv_[name], env_, log);
 }
 
 void BenchStack::runAxisResponseCalibration(double timeout_s) {

@@ -80,6 +80,11 @@ class BenchStack {
   // (0 = the planner's) and hold_last.
   void sendPath(const std::vector<std::pair<Vec3, double>>& waypoints, double tolerance = 0, bool hold_last = true);
   ServiceProcess* localization() { return localization_.get(); }
+  // One of "plant", "drive", "planner", "localization" (nullptr if this stack has none).
+  ServiceProcess* service(const std::string& name);
+  // Starts that service again with its arguments, after a kill (issue 12's fault matrix); its log gets a new
+  // file (<name>.restart<N>.log).
+  void restart(const std::string& name);
   std::optional<msg::DevicePose> latestPose() const;
   std::optional<msg::PlannerStatus> latestPlanner() const;
   void sendSetpoint(const Vec3& axis, double omega, double magnitude, bool enable = true);
@@ -106,6 +111,8 @@ class BenchStack {
   void startPlanner();
   void runAxisResponseCalibration(double timeout_s);  // on this stack: its calibration file gains axis_response
   std::unique_ptr<ServiceProcess> plant_, drive_, planner_, localization_;
+  std::map<std::string, std::vector<std::string>> argv_;  // of each service, for restart()
+  int restarts_ = 0;
   std::unique_ptr<dds::Writer<msg::PositionGoal>> goal_;
   std::unique_ptr<dds::Reader<msg::DevicePose>> pose_;
   std::unique_ptr<dds::Reader<msg::PlannerStatus>> planner_status_;
