@@ -11,6 +11,17 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(ROTAMAG_BUILD_TESTS "Build unit and integration tests" ON)
 option(ROTAMAG_BUILD_BENCHMARKS "Build benchmarks" ON)
+# libFuzzer build (clang, its own build dir: tests/fuzz/run_fuzzers.sh): everything instrumented for coverage and
+# ASan + UBSan (a UB report aborts), tests/fuzz builds the fuzz_* targets instead of the corpus replays.
+option(ROTAMAG_FUZZ "libFuzzer + ASan + UBSan build of tests/fuzz (clang)" OFF)
+if(ROTAMAG_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ROTAMAG_FUZZ needs clang (e.g. -DCMAKE_CXX_COMPILER=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fastcdr REQUIRED)

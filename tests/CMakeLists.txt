@@ -33,6 +33,9 @@ endif()
 # Architecture checks (cmake -P scripts, nothing to build): tests/architecture/.
 add_subdirectory(architecture)
 
+# Fuzz targets and their corpus replays (label "fuzz"): tests/fuzz/CMakeLists.txt.
+add_subdirectory(fuzz)
+
 # Integration tests (multi-process over DDS): tests/integration/CMakeLists.txt.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
   add_subdirectory(integration)

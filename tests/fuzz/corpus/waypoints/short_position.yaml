@@ -1,0 +1,2 @@
+waypoints:
+  - {position: [0, 0]}

@@ -1,0 +1,45 @@
+#pragma once
+// The invariant of a file reader: it loads cleanly, or throws one of its documented exception types with a
+// message that names the file (the readers prefix "file:line: key: why"). Another exception type, a message
+// without the file, a crash or an ASan/UBSan report is a finding.
+#include <exception>
+#include <stdexcept>
+#include <string>
+#include <typeinfo>
+
+#include "fuzz_support.h"
+#include "rotamag/util/config_error.h"
+
+namespace rotamag::fuzz {
+
+// Calls load(path) on the fuzz bytes written to a file `name` (its extension matters to no reader, but keeps
+// messages readable). Documented... are the exception types the reader's header promises.
+template <class... Documented, class Load>
+void fuzzFileReader(const uint8_t* data, std::size_t size, const std::string& name, Load&& load) {
+  const std::string path = writeInputFile(data, size, name);
+  try {
+    load(path);
+  } catch (const std::exception& e) {
+    const bool documented = (... || (dynamic_cast<const Documented*>(&e) != nullptr));
+    if (!documented)
+      fuzzFinding(std::string("undocumented exception ") + typeid(e).name() + ": " + e.what());
+    if (!namesFile(e.what(), path)) fuzzFinding(std::string("error does not name the file: ") + e.what());
+  }
+}
+
+// The same for a reader with a from-text entry (parseX(text, origin)): `origin` must appear in the message.
+template <class... Documented, class Parse>
+void fuzzTextReader(const uint8_t* data, std::size_t size, const std::string& origin, Parse&& parse) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  try {
+    parse(text, origin);
+  } catch (const std::exception& e) {
+    const bool documented = (... || (dynamic_cast<const Documented*>(&e) != nullptr));
+    if (!documented)
+      fuzzFinding(std::string("undocumented exception ") + typeid(e).name() + ": " + e.what());
+    if (std::string(e.what()).find(origin) == std::string::npos)
+      fuzzFinding(std::string("error does not name the origin: ") + e.what());
+  }
+}
+
+}  // namespace rotamag::fuzz

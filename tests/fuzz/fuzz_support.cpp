@@ -1,0 +1,47 @@
+#include "fuzz_support.h"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace rotamag::fuzz {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path& scratchFolder() {
+  static const fs::path dir = [] {
+    char tmpl[] = "/tmp/rotamag_fuzz_XXXXXX";
+    const char* made = ::mkdtemp(tmpl);
+    if (!made) fuzzFinding("cannot create a scratch folder");
+    const fs::path d(made);
+    const fs::path config = fs::path(ROTAMAG_SOURCE_DIR) / "deploy" / "config";
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(config, ec)) fs::create_symlink(e.path(), d / e.path().filename(), ec);
+    std::atexit([] {
+      std::error_code ignored;
+      fs::remove_all(scratchFolder(), ignored);
+    });
+    return d;
+  }();
+  return dir;
+}
+
+}  // namespace
+
+std::string writeInputFile(const uint8_t* data, std::size_t size, const std::string& name) {
+  const fs::path p = scratchFolder() / ("fuzz_input_" + name);
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+  out.close();
+  if (!out) fuzzFinding("cannot write " + p.string());
+  return p.string();
+}
+
+bool namesFile(const std::string& message, const std::string& path) {
+  return message.find(path) != std::string::npos ||
+         message.find(fs::path(path).filename().string()) != std::string::npos;
+}
+
+}  // namespace rotamag::fuzz
