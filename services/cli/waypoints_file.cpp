@@ -14,12 +14,18 @@ std::vector<PathWaypoint> loadWaypoints(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(path + ": " + e.what());
   }
+  // operator[] on a scalar or a sequence entry that is not a map throws yaml-cpp's own error (found by
+  // tests/fuzz waypoints): check the shapes first.
+  if (!root.IsMap()) throw std::runtime_error(path + ": the file must be a mapping with a 'waypoints' list");
   const YAML::Node list = root["waypoints"];
   if (!list || !list.IsSequence() || list.size() == 0)
     throw std::runtime_error(path + ": 'waypoints' must be a non-empty list");
   std::vector<PathWaypoint> out;
   for (size_t i = 0; i < list.size(); ++i) {
     const YAML::Node w = list[i];
+    if (!w.IsMap())
+      throw std::runtime_error(path + ":" + std::to_string(w.Mark().line + 1) + ": waypoints[" + std::to_string(i) +
+                               "] must be a mapping {position: [x, y, z], speed: s}");
     const YAML::Node p = w["position"];
     if (!p || !p.IsSequence() || p.size() != 3)
       throw std::runtime_error(path + ": waypoints[" + std::to_string(i) + "].position must be [x, y, z]");

@@ -7,6 +7,8 @@
 #include <string>
 #include <typeinfo>
 
+#include <yaml-cpp/exceptions.h>
+
 #include "fuzz_support.h"
 #include "rotamag/util/config_error.h"
 
@@ -20,6 +22,10 @@ void fuzzFileReader(const uint8_t* data, std::size_t size, const std::string& na
   try {
     load(path);
   } catch (const std::exception& e) {
+    // yaml-cpp's own errors (a subscript on a scalar, a failed conversion) derive from std::runtime_error but
+    // name neither the file nor the key: one escaping a reader is a finding whatever the documented type.
+    if (dynamic_cast<const YAML::Exception*>(&e) != nullptr)
+      fuzzFinding(std::string("yaml-cpp exception escaped the reader: ") + e.what());
     const bool documented = (... || (dynamic_cast<const Documented*>(&e) != nullptr));
     if (!documented)
       fuzzFinding(std::string("undocumented exception ") + typeid(e).name() + ": " + e.what());
@@ -34,6 +40,10 @@ void fuzzTextReader(const uint8_t* data, std::size_t size, const std::string& or
   try {
     parse(text, origin);
   } catch (const std::exception& e) {
+    // yaml-cpp's own errors (a subscript on a scalar, a failed conversion) derive from std::runtime_error but
+    // name neither the file nor the key: one escaping a reader is a finding whatever the documented type.
+    if (dynamic_cast<const YAML::Exception*>(&e) != nullptr)
+      fuzzFinding(std::string("yaml-cpp exception escaped the reader: ") + e.what());
     const bool documented = (... || (dynamic_cast<const Documented*>(&e) != nullptr));
     if (!documented)
       fuzzFinding(std::string("undocumented exception ") + typeid(e).name() + ": " + e.what());

@@ -10,10 +10,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Never destroyed, so the atexit clean-up (registered while it is built) still sees it.
 const fs::path& scratchFolder() {
-  static const fs::path dir = [] {
-    char tmpl[] = "/tmp/rotamag_fuzz_XXXXXX";
-    const char* made = ::mkdtemp(tmpl);
+  static const fs::path* dir = new fs::path([] {
+    // $TMPDIR, else /tmp (run_fuzzers.sh points it at a tmpfs: every run writes a file).
+    const char* tmp = std::getenv("TMPDIR");
+    std::string tmpl = std::string(tmp && *tmp ? tmp : "/tmp") + "/rotamag_fuzz_XXXXXX";
+    const char* made = ::mkdtemp(tmpl.data());
     if (!made) fuzzFinding("cannot create a scratch folder");
     const fs::path d(made);
     const fs::path config = fs::path(ROTAMAG_SOURCE_DIR) / "deploy" / "config";
@@ -24,14 +27,17 @@ const fs::path& scratchFolder() {
       fs::remove_all(scratchFolder(), ignored);
     });
     return d;
-  }();
-  return dir;
+  }());
+  return *dir;
 }
 
 }  // namespace
 
 std::string writeInputFile(const uint8_t* data, std::size_t size, const std::string& name) {
   const fs::path p = scratchFolder() / ("fuzz_input_" + name);
+  // A fresh file, not a truncated one: ext4 flushes a file truncated and rewritten (auto_da_alloc), ~40 ms a run.
+  std::error_code ec;
+  fs::remove(p, ec);
   std::ofstream out(p, std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   out.close();
@@ -40,8 +46,11 @@ std::string writeInputFile(const uint8_t* data, std::size_t size, const std::str
 }
 
 bool namesFile(const std::string& message, const std::string& path) {
+  // The file itself, or a file it references (a calibration, a camera file: resolved into the same folder),
+  // which the reader names instead ("<folder>/abc: cannot open file").
   return message.find(path) != std::string::npos ||
-         message.find(fs::path(path).filename().string()) != std::string::npos;
+         message.find(fs::path(path).filename().string()) != std::string::npos ||
+         message.find(fs::path(path).parent_path().string() + "/") != std::string::npos;
 }
 
 }  // namespace rotamag::fuzz

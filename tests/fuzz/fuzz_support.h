@@ -94,7 +94,7 @@ class ByteReader {
 // Returns the file's path; the folder lives for the process.
 std::string writeInputFile(const uint8_t* data, std::size_t size, const std::string& name);
 
-// True when `message` names the file (its path or its base name).
+// True when `message` names the file (its path or its base name) or a file it references (in its folder).
 bool namesFile(const std::string& message, const std::string& path);
 
 }  // namespace rotamag::fuzz

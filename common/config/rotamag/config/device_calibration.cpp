@@ -47,13 +47,9 @@ void DeviceCalibration::validate(const std::string& where) const {
   }
 }
 
-DeviceCalibration loadDeviceCalibration(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ": cannot read calibration: " + e.what());
-  }
+namespace {
+
+DeviceCalibration readCalibration(const YAML::Node& root, const std::string& path) {
   DeviceCalibration c;
   if (!root["device_id"]) throw ConfigError(path + ": missing key 'device_id'");
   c.device_id = root["device_id"].as<std::string>();
@@ -88,6 +84,25 @@ DeviceCalibration loadDeviceCalibration(const std::string& path) {
   c.validate(path);
   c.gravity_direction.normalize();
   return c;
+}
+
+}  // namespace
+
+DeviceCalibration loadDeviceCalibration(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path + ": cannot read calibration: " + e.what());
+  }
+  // A root that is not a map, or a value of the wrong shape (a list for device_id, a word for weight), made
+  // yaml-cpp throw its own error past this reader (found by tests/fuzz calibration): file:line: what.
+  if (!root.IsMap()) throw ConfigError(path + ": the calibration must be a mapping (device_id: ..., d11: ..., ...)");
+  try {
+    return readCalibration(root, path);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path + (e.mark.is_null() ? "" : ":" + std::to_string(e.mark.line + 1)) + ": " + e.msg);
+  }
 }
 
 void saveDeviceCalibration(const DeviceCalibration& c, const std::string& path, const std::string& comment) {

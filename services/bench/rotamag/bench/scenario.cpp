@@ -178,7 +178,9 @@ Vec3 Scenario::velocityAt(double t) const {
   return speed * directionFromAngles(el0 + f * (el1 - el0), az0 + f * (s.turn->to_azimuth - az0));
 }
 
-Scenario parseScenario(const std::string& yaml_text, const std::string& origin, double duration_scale) {
+namespace {
+
+Scenario parseScenarioText(const std::string& yaml_text, const std::string& origin, double duration_scale) {
   Ctx ctx{origin};
   if (!(duration_scale > 0) || !std::isfinite(duration_scale)) {
     throw ScenarioError(origin + ": duration scale must be > 0 (ROTAMAG_SCENARIO_SCALE / --duration-scale)");
@@ -307,6 +309,18 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& origin, 
     sc.segments.push_back(s);
   }
   return sc;
+}
+
+}  // namespace
+
+Scenario parseScenario(const std::string& yaml_text, const std::string& origin, double duration_scale) {
+  // A value of the wrong shape (name: [..], hold: {..}) let yaml-cpp's own error out (found by tests/fuzz
+  // scenario): origin:line: what.
+  try {
+    return parseScenarioText(yaml_text, origin, duration_scale);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(origin + (e.mark.is_null() ? "" : ":" + std::to_string(e.mark.line + 1)) + ": " + e.msg);
+  }
 }
 
 Scenario loadScenario(const std::string& path, double duration_scale) {

@@ -67,11 +67,16 @@ PlannerConfig loadPlannerConfig(const std::string& path) {
   const YAML::Node devs = root["devices"];
   if (!devs || !devs.IsSequence() || devs.size() == 0)
     throw ConfigError(path + ": 'devices' must list at least one {calibration: FILE}");
-  for (const auto& d : devs) {
+  // Through the reader's accessors: a raw as<std::string>() on a list let yaml-cpp's own error out (found by
+  // tests/fuzz planner).
+  for (std::size_t i = 0; i < devs.size(); ++i) {
+    const YAML::Node d = devs[i];
+    const std::string key = "devices[" + std::to_string(i) + "]";
+    r.requireMap(d, key);
     if (!d["calibration"]) throw ConfigError(path + ": each device needs a 'calibration' file");
-    c.devices.push_back(loadDeviceCalibration(resolveRelative(path, d["calibration"].as<std::string>())));
+    c.devices.push_back(loadDeviceCalibration(resolveRelative(path, r.requiredNonEmptyString(d, key, "calibration"))));
   }
-  c.active_device = root["active_device"] ? root["active_device"].as<std::string>() : c.devices.front().device_id;
+  c.active_device = r.string(root, "", "active_device", c.devices.front().device_id);
   bool found = false;
   for (const auto& d : c.devices) found = found || d.device_id == c.active_device;
   if (!found) throw ConfigError(path + ": active_device '" + c.active_device + "' has no calibration");

@@ -125,9 +125,17 @@ LocalizationConfig loadLocalizationConfig(const std::string& path) {
       if (!in.IsSequence()) r.fail(in, "video.inputs", "must be a list (one per camera)");
       for (size_t i = 0; i < in.size(); ++i) {
         VideoInput v;
-        const std::string txt = in[i].as<std::string>();
-        if (!txt.empty() && txt.find_first_not_of("0123456789") == std::string::npos) v.device = std::stoi(txt);
-        else v.path = resolveRelative(path, txt);
+        // A list entry let yaml-cpp's own error out, a long digit string std::stoi's out_of_range (found by
+        // tests/fuzz localization).
+        const std::string key = "video.inputs[" + std::to_string(i) + "]";
+        if (!in[i].IsScalar()) r.fail(in[i], key, "must be a file path or a V4L2 device index");
+        const std::string txt = in[i].Scalar();
+        if (!txt.empty() && txt.find_first_not_of("0123456789") == std::string::npos) {
+          if (txt.size() > 6) r.fail(in[i], key, "device index " + txt + " too large");
+          v.device = std::stoi(txt);
+        } else {
+          v.path = resolveRelative(path, txt);
+        }
         cfg.video.push_back(v);
       }
     }

@@ -1,0 +1,2 @@
+active_device: swimmer1
+devices: [calibration/swimmer1.yaml]

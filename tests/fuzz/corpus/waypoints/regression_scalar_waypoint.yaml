@@ -1,0 +1,1 @@
+waypoints: [1, 2]
