@@ -14,6 +14,15 @@
 
 namespace rotamag::fuzz {
 
+// The message starts with a path the input itself gives (an absolute reference: "/x/plant.yaml: cannot open
+// file"), so it names the file that failed.
+inline bool namesGivenPath(const std::string& message, const uint8_t* data, std::size_t size) {
+  const std::size_t colon = message.find(':');
+  if (colon == std::string::npos || colon == 0) return false;
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  return text.find(message.substr(0, colon)) != std::string::npos;
+}
+
 // Calls load(path) on the fuzz bytes written to a file `name` (its extension matters to no reader, but keeps
 // messages readable). Documented... are the exception types the reader's header promises.
 template <class... Documented, class Load>
@@ -29,7 +38,8 @@ void fuzzFileReader(const uint8_t* data, std::size_t size, const std::string& na
     const bool documented = (... || (dynamic_cast<const Documented*>(&e) != nullptr));
     if (!documented)
       fuzzFinding(std::string("undocumented exception ") + typeid(e).name() + ": " + e.what());
-    if (!namesFile(e.what(), path)) fuzzFinding(std::string("error does not name the file: ") + e.what());
+    if (!namesFile(e.what(), path) && !namesGivenPath(e.what(), data, size))
+      fuzzFinding(std::string("error does not name the file: ") + e.what());
   }
 }
 

@@ -177,6 +177,9 @@ Vec3 YamlReader::vec3(const YAML::Node& map, const std::string& ctx, const char*
 
 YAML::Node loadYamlFile(const std::string& path) {
   if (!std::ifstream(path)) throw ConfigError(path + ": cannot open file");
+  // A folder opens but cannot be read: libstdc++ then throws std::ios_failure (found by tests/fuzz localization,
+  // a device path "devices/").
+  if (std::filesystem::is_directory(path)) throw ConfigError(path + ": is a folder, not a file");
   try {
     return YAML::LoadFile(path);
   } catch (const YAML::ParserException& e) {

@@ -142,8 +142,10 @@ const ServiceSpec* ComposeFile::find(const std::string& name) const {
   return nullptr;
 }
 
-ComposeFile parseCompose(const std::string& yaml_text, const std::map<std::string, std::string>& variables,
-                         const std::string& origin) {
+namespace {
+
+ComposeFile parseComposeText(const std::string& yaml_text, const std::map<std::string, std::string>& variables,
+                             const std::string& origin) {
   Ctx ctx;
   ctx.origin = origin;
   ctx.lookup = [&variables](const std::string& name) -> std::optional<std::string> {
@@ -181,6 +183,19 @@ ComposeFile parseCompose(const std::string& yaml_text, const std::map<std::strin
   }
   startOrder(compose);  // throws on a cycle
   return compose;
+}
+
+}  // namespace
+
+ComposeFile parseCompose(const std::string& yaml_text, const std::map<std::string, std::string>& variables,
+                         const std::string& origin) {
+  // A key or value of the wrong shape (a complex "? key", a list for a name) let yaml-cpp's own error out (found
+  // by tests/fuzz compose): origin:line: what.
+  try {
+    return parseComposeText(yaml_text, variables, origin);
+  } catch (const YAML::Exception& e) {
+    throw ComposeError(origin + (e.mark.is_null() ? "" : ":" + std::to_string(e.mark.line + 1)) + ": " + e.msg);
+  }
 }
 
 ComposeFile loadCompose(const std::string& path, const std::map<std::string, std::string>& variables) {
