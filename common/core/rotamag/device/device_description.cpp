@@ -52,7 +52,9 @@ void validate(const DeviceDescription& s) {
     if (!(s.rotation_drag_factor > 0) || !std::isfinite(s.rotation_drag_factor))
       bad("drag.rotation_factor: must be > 0");
   } else {
-    if (!(s.turns > 0)) bad("helix.turns: must be > 0");
+    // Bounded: the RFT quadrature takes panels per quarter turn, an int (turns 1e14 overflowed it, UB: found by
+    // tests/fuzz device).
+    if (!(s.turns > 0) || !(s.turns <= 1000)) bad("helix.turns: must be in (0, 1000]");
     if (!(s.helix_radius > 0)) bad("helix.radius: must be > 0");
     if (!(s.pitch > 0)) bad("helix.pitch: must be > 0");
     if (!(s.filament_radius > 0) || s.filament_radius >= s.helix_radius)

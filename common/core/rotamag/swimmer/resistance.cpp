@@ -21,6 +21,8 @@ void validateHelix(const HelixGeometry& helix, const DragCoefficients& xi) {
   requireFinite(xi.xi_parallel, "xi_parallel");
   requireFinite(xi.xi_perpendicular, "xi_perpendicular");
   if (helix.turns <= 0) throw std::invalid_argument("helix turns must be > 0");
+  // The quadrature's panel count is an int (4 panels' worth per turn).
+  if (helix.turns > 1e4) throw std::invalid_argument("helix turns must be <= 1e4");
   if (helix.helix_radius <= 0) throw std::invalid_argument("helix radius must be > 0");
   // theta = pi/2 is a flat ring (zero pitch); beyond it the parametrisation of eq 4 would flip handedness.
   if (!(helix.pitch_angle > 0 && helix.pitch_angle <= kPi / 2))
