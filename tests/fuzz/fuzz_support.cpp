@@ -10,9 +10,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
+const fs::path* made_folder = nullptr;
+
 // Never destroyed, so the atexit clean-up (registered while it is built) still sees it.
 const fs::path& scratchFolder() {
-  static const fs::path* dir = new fs::path([] {
+  static const fs::path* dir = made_folder = new fs::path([] {
     // $TMPDIR, else /tmp (run_fuzzers.sh points it at a tmpfs: every run writes a file).
     const char* tmp = std::getenv("TMPDIR");
     std::string tmpl = std::string(tmp && *tmp ? tmp : "/tmp") + "/rotamag_fuzz_XXXXXX";
@@ -22,16 +24,19 @@ const fs::path& scratchFolder() {
     const fs::path config = fs::path(ROTAMAG_SOURCE_DIR) / "deploy" / "config";
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(config, ec)) fs::create_symlink(e.path(), d / e.path().filename(), ec);
-    std::atexit([] {
-      std::error_code ignored;
-      fs::remove_all(scratchFolder(), ignored);
-    });
+    std::atexit(removeScratchFolder);
     return d;
   }());
   return *dir;
 }
 
 }  // namespace
+
+void removeScratchFolder() {
+  if (!made_folder) return;
+  std::error_code ignored;
+  fs::remove_all(*made_folder, ignored);
+}
 
 std::string writeInputFile(const uint8_t* data, std::size_t size, const std::string& name) {
   const fs::path p = scratchFolder() / ("fuzz_input_" + name);

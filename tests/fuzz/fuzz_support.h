@@ -19,7 +19,11 @@
 
 namespace rotamag::fuzz {
 
+// Removes the scratch folder of writeInputFile (if made): abort() skips the atexit clean-up.
+void removeScratchFolder();
+
 [[noreturn]] inline void fuzzFinding(const std::string& why) {
+  removeScratchFolder();
   std::fprintf(stderr, "FUZZ FINDING: %s\n", why.c_str());
   std::fflush(stderr);
   std::abort();
