@@ -6,6 +6,7 @@
 #include <fstream>
 #include <random>
 
+#include <iterator>
 #include <gtest/gtest.h>
 
 #include "rotamag/config/coil_config.h"
@@ -270,5 +271,19 @@ TEST(DeviceCalibration, RoundTripAndValidation) {
   }
   std::ofstream(dir / "missing.yaml") << "device_id: s\nd11: 2.4\n";
   EXPECT_THROW(loadDeviceCalibration((dir / "missing.yaml").string()), ConfigError);
+  // A misspelt key is an error naming it and its line, not a silent default.
+  {
+    std::ifstream in(path);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(dir / "typo.yaml") << text << "max_axis_rat: 0.5\n";
+  }
+  try {
+    loadDeviceCalibration((dir / "typo.yaml").string());
+    FAIL() << "unknown key accepted";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("unknown key 'max_axis_rat'"), std::string::npos) << what;
+    EXPECT_NE(what.find("typo.yaml:"), std::string::npos) << what;
+  }
   std::filesystem::remove_all(dir);
 }

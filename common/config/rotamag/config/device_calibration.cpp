@@ -1,5 +1,8 @@
 #include "rotamag/config/device_calibration.h"
 
+#include <algorithm>
+#include <iterator>
+
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -50,6 +53,19 @@ void DeviceCalibration::validate(const std::string& where) const {
 namespace {
 
 DeviceCalibration readCalibration(const YAML::Node& root, const std::string& path) {
+  // Unknown keys are errors (a misspelt key must not silently fall back to a default): the keys
+  // saveDeviceCalibration writes, and max_axis_rate.
+  static const char* const kKeys[] = {"device_id",       "d11",     "d22",           "e11",
+                                      "weight",          "gravity_direction",        "step_out_frequency",
+                                      "field_magnitude", "max_axis_rate",            "source",
+                                      "axis_response"};
+  for (const auto& kv : root) {
+    const std::string k = kv.first.as<std::string>();
+    if (std::find(std::begin(kKeys), std::end(kKeys), k) == std::end(kKeys))
+      throw ConfigError(path + ":" + std::to_string(kv.first.Mark().line + 1) + ": unknown key '" + k +
+                        "' (allowed: device_id, d11, d22, e11, weight, gravity_direction, step_out_frequency, "
+                        "field_magnitude, max_axis_rate, source, axis_response)");
+  }
   DeviceCalibration c;
   if (!root["device_id"]) throw ConfigError(path + ": missing key 'device_id'");
   c.device_id = root["device_id"].as<std::string>();
