@@ -150,6 +150,22 @@ void Introspection::on_participant_discovery(fdds::DomainParticipant*, rtps::Par
   changed_.notify_all();
 }
 
+namespace {
+// What writer and reader discovery data have in common (WriterProxyData / ReaderProxyData).
+template <class ProxyData>
+EndpointRecord endpointRecord(const ProxyData& d, const std::string& guid, bool writer) {
+  EndpointRecord r;
+  r.guid = guid;
+  r.participant = prefixText(d.guid().guidPrefix);
+  r.topic = d.topicName().to_string();
+  r.type = d.typeName().to_string();
+  r.writer = writer;
+  r.reliable = d.m_qos.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS;
+  r.transient_local = d.m_qos.m_durability.kind >= fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  return r;
+}
+}  // namespace
+
 void Introspection::on_publisher_discovery(fdds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) {
   const auto& d = info.info;
   const std::string guid = guidText(d.guid());
@@ -158,14 +174,7 @@ void Introspection::on_publisher_discovery(fdds::DomainParticipant*, rtps::Write
     endpoints_.erase(guid);
     writer_types_.erase(guid);
   } else {
-    EndpointRecord r;
-    r.guid = guid;
-    r.participant = prefixText(d.guid().guidPrefix);
-    r.topic = d.topicName().to_string();
-    r.type = d.typeName().to_string();
-    r.writer = true;
-    r.reliable = d.m_qos.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS;
-    r.transient_local = d.m_qos.m_durability.kind >= fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+    EndpointRecord r = endpointRecord(d, guid, true);
     // Preferred: the complete TypeObject in the writer's discovery data (auto_fill_type_object).
     if (d.has_type() && d.has_type_id() && library_.add(d.type_id().m_type_identifier, d.type().m_type_object)) {
       r.has_type_object = true;
@@ -187,14 +196,7 @@ void Introspection::on_subscriber_discovery(fdds::DomainParticipant*, rtps::Read
   if (info.status == rtps::ReaderDiscoveryInfo::REMOVED_READER) {
     endpoints_.erase(guid);
   } else {
-    EndpointRecord r;
-    r.guid = guid;
-    r.participant = prefixText(d.guid().guidPrefix);
-    r.topic = d.topicName().to_string();
-    r.type = d.typeName().to_string();
-    r.writer = false;
-    r.reliable = d.m_qos.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS;
-    r.transient_local = d.m_qos.m_durability.kind >= fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+    EndpointRecord r = endpointRecord(d, guid, false);
     r.has_type_object = d.has_type();
     endpoints_[guid] = r;
   }

@@ -28,19 +28,6 @@ namespace {
 
 constexpr double kZeroCurrent = 0.02;  // [A]: "at 0 A" (the currents' settling noise is far below)
 
-double maxAbs(const double* c) { return std::max({std::abs(c[0]), std::abs(c[1]), std::abs(c[2])}); }
-
-// Largest |current| reported over `seconds`.
-double coilEnvelope(BenchStack& s, double seconds) {
-  double m = 0;
-  const double end = s.now() + seconds;
-  while (s.now() < end) {
-    if (auto c = s.latestCoils()) m = std::max(m, maxAbs(c->current().data()));
-    s.advance(0.005);
-  }
-  return m;
-}
-
 // Waits (bounded) until `pred`; returns the time it took, or a negative number.
 template <class Pred>
 double timeUntil(BenchStack& s, Pred pred, double timeout) {
@@ -80,7 +67,7 @@ void killAndRestart(const std::string& service, const std::string& phase, double
     sendPathAccepted(s, {{p0, 0.0}, {p0 + Vec3(1e-3, 0, 0), 0.2e-3}});
     s.advance(1);
   }
-  ASSERT_GT(coilEnvelope(s, 0.5), 0.3) << "coils not running before the kill\n" << s.logs();
+  ASSERT_GT(currentEnvelope(s, 0.5), 0.3) << "coils not running before the kill\n" << s.logs();
 
   s.service(service)->kill9();
   const Expectation e = expected(service, watchdog);
@@ -89,14 +76,14 @@ void killAndRestart(const std::string& service, const std::string& phase, double
     to_safe = timeUntil(
         s, [&] {
           auto c = s.latestCommand();
-          return c && (!c->enabled() || maxAbs(c->current().data()) < kZeroCurrent);
+          return c && (!c->enabled() || maxAbsCurrent(*c) < kZeroCurrent);
         },
         10.0);
   } else {
     to_safe = timeUntil(
         s, [&] {
           auto c = s.latestCoils();
-          return c && maxAbs(c->current().data()) < kZeroCurrent;
+          return c && maxAbsCurrent(*c) < kZeroCurrent;
         },
         10.0);
   }
@@ -114,7 +101,7 @@ void killAndRestart(const std::string& service, const std::string& phase, double
         s, [&] {
           auto d = s.latestDrive();
           auto c = s.latestCoils();
-          return d && d->mode() == msg::DRIVE_RUNNING && c && maxAbs(c->current().data()) > 0.3;
+          return d && d->mode() == msg::DRIVE_RUNNING && c && maxAbsCurrent(*c) > 0.3;
         },
         30.0);
     EXPECT_GE(back, 0) << "restarted drive never followed the planner again\n" << s.logs();
@@ -139,12 +126,12 @@ void killAndRestart(const std::string& service, const std::string& phase, double
     }
     // Nothing moves on its own: the coils stay at 0 A until an operator command.
     s.advance(1.0);
-    const double idle = coilEnvelope(s, 1.5);
+    const double idle = currentEnvelope(s, 1.5);
     EXPECT_LT(idle, kZeroCurrent) << service << " restarted: the coils came back without a command\n" << s.logs();
     // A new operator command: the loop resumes.
     s.waitReady(30.0);
     holdWhereItIs(s, 1.0);
-    const double resumed = coilEnvelope(s, 2.0);
+    const double resumed = currentEnvelope(s, 2.0);
     EXPECT_GT(resumed, 0.3) << "no resume on a new command\n" << s.logs();
     state = "coils at 0 A until a new command (max " + std::to_string(idle) + " A), then resumed";
   }

@@ -29,10 +29,6 @@ constexpr uint32_t kVoltageSaturation = 1u << 1;  // CoilState.fault_flags (idl/
 constexpr uint32_t kCurrentLimit = 1u << 0;
 constexpr uint32_t kCommandExpired = 1u << 3;
 
-double maxAbsCurrent(const msg::CoilState& c) {
-  return std::max({std::abs(c.current()[0]), std::abs(c.current()[1]), std::abs(c.current()[2])});
-}
-
 uint64_t counter(const BenchStack& s, const std::string& service, const std::string& name) {
   uint64_t v = 0;
   for (const auto& h : s.healthOf(service))

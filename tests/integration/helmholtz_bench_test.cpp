@@ -22,21 +22,6 @@ namespace {
 
 Vec3 fromMsgAxis(const msg::PlannerStatus& st) { return Vec3(st.axis().x(), st.axis().y(), st.axis().z()); }
 
-double maxAbsCurrent(const msg::CoilState& c) {
-  return std::max({std::abs(c.current()[0]), std::abs(c.current()[1]), std::abs(c.current()[2])});
-}
-
-// Largest |current| seen on any channel over `seconds` (a rotating field's amplitude envelope).
-double currentEnvelope(BenchStack& s, double seconds) {
-  double m = 0;
-  const double end = s.now() + seconds;
-  while (s.now() < end) {
-    if (auto c = s.latestCoils()) m = std::max(m, maxAbsCurrent(*c));
-    s.advance(0.005);
-  }
-  return m;
-}
-
 }  // namespace
 
 // Seed fig.6: a steady horizontal 0.35 mm/s, with the plant's parameters equal to the planner's.

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <array>
+#include <algorithm>
 #include <stdexcept>
 #include <thread>
 
@@ -394,6 +396,23 @@ void sendPathAccepted(BenchStack& s, const std::vector<std::pair<Vec3, double>>&
     }
   }
   throw std::runtime_error("planner never accepted the path\n" + s.logs());
+}
+
+namespace {
+double maxAbs3(const std::array<double, 3>& c) { return std::max({std::abs(c[0]), std::abs(c[1]), std::abs(c[2])}); }
+}  // namespace
+
+double maxAbsCurrent(const msg::CoilState& c) { return maxAbs3(c.current()); }
+double maxAbsCurrent(const msg::CoilCommand& c) { return maxAbs3(c.current()); }
+
+double currentEnvelope(BenchStack& s, double seconds) {
+  double m = 0;
+  const double end = s.now() + seconds;
+  while (s.now() < end) {
+    if (auto c = s.latestCoils()) m = std::max(m, maxAbsCurrent(*c));
+    s.advance(0.005);
+  }
+  return m;
 }
 
 Vec3 holdWhereItIs(BenchStack& s, double hover_s) {

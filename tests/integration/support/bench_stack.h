@@ -132,6 +132,13 @@ class BenchStack {
   std::vector<msg::Health> health_samples_;
 };
 
+// Largest |current| over the three channels, as the amplifiers report it or as the drive commands it [A].
+double maxAbsCurrent(const msg::CoilState& c);
+double maxAbsCurrent(const msg::CoilCommand& c);
+// Largest |current| reported on any channel over `seconds` of the test's time (a rotating field's amplitude
+// envelope).
+double currentEnvelope(BenchStack& s, double seconds);
+
 // swimmer1's ground-truth position now [m] (throws without one).
 Vec3 positionNow(const BenchStack& s);
 // Sends a path and waits (bounded, test time) until the planner reports position mode, re-sending as an operator
