@@ -47,7 +47,7 @@ services:
     <<: *service
     command: ["${ROTAMAG_BIN:-/opt/rotamag/build/bin}/rotamag-coil-drive",
               "--config", "${ROTAMAG_CONFIG:-/opt/rotamag/deploy/config}/drive.yaml",
-              "--coils", "${ROTAMAG_CONFIG:-/opt/rotamag/deploy/config}/coils.yaml"]
+              "--coils", "${ROTAMAG_CONFIG:-/opt/rotamag/deploy/config}/coils.yaml", "--realtime"]
     depends_on: [plant]
     x-rotamag: { ready: { topic_health: true, timeout: 30 } }
 
@@ -63,7 +63,7 @@ services:
   field-planner:
     <<: *service
     command: ["${ROTAMAG_BIN:-/opt/rotamag/build/bin}/rotamag-field-planner",
-              "--config", "${ROTAMAG_CONFIG:-/opt/rotamag/deploy/config}/planner.yaml"]
+              "--config", "${ROTAMAG_CONFIG:-/opt/rotamag/deploy/config}/planner.yaml", "--realtime"]
     depends_on: [coil-drive, localization]
     x-rotamag: { ready: { topic_health: true, timeout: 30 } }
 

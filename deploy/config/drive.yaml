@@ -8,8 +8,11 @@ status_rate_hz: 50        # rotamag/drive/status rate
 state_rate_hz: 200        # rotamag/coil/state rate; published only by a port that measures (comedi.measure)
 start_enabled: true       # false: wait for a DriveControl enable before any setpoint is applied
 
-watchdog_timeout: 0.5     # s   no valid setpoint for this long while running -> ramp to zero and hold
-ramp_down_rate: 0.05      # T/s watchdog / disable / setpoint-disable ramp (12 mT in 0.24 s)
+# Issue 12: the loss of the planner makes the coils safe within 100 ms. The 50 Hz setpoint stream allows 4 missed
+# periods (0.08 s), then 12 mT ramps to zero in 20 ms. Planner and drive run --realtime (SCHED_FIFO where
+# permitted) so an ordinary load does not stall the stream that long (docs/reliability.md "Fault matrix").
+watchdog_timeout: 0.08    # s   no valid setpoint for this long while running -> ramp to zero and hold
+ramp_down_rate: 0.6       # T/s watchdog / disable / setpoint-disable ramp (12 mT in 20 ms)
 shutdown_ramp_time: 0.2   # s   SIGINT/SIGTERM: ramp to zero within this time, then zeros
 
 # Smoothness of the synthesised field (seed ch.2 sec.5 (iii): no rapid steering changes).

@@ -162,6 +162,7 @@ EndpointRecord endpointRecord(const ProxyData& d, const std::string& guid, bool 
   r.writer = writer;
   r.reliable = d.m_qos.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS;
   r.transient_local = d.m_qos.m_durability.kind >= fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  r.exclusive = d.m_qos.m_ownership.kind == fdds::EXCLUSIVE_OWNERSHIP_QOS;
   return r;
 }
 }  // namespace
@@ -223,12 +224,13 @@ std::optional<Introspection::TopicType> Introspection::waitForTopicType(const st
     std::optional<TopicType> found;
     std::vector<t::TypeIdentifier> missing;
     bool any_writer = false;
-    bool all_reliable = true, all_transient = true;
+    bool all_reliable = true, all_transient = true, all_exclusive = true;
     for (const auto& [guid, e] : endpoints_) {
       if (!e.writer || e.topic != topic) continue;
       any_writer = true;
       all_reliable = all_reliable && e.reliable;
       all_transient = all_transient && e.transient_local;
+      all_exclusive = all_exclusive && e.exclusive;
       auto wt = writer_types_.find(guid);
       if (wt == writer_types_.end()) continue;
       auto m = library_.missing(wt->second.id);
@@ -238,6 +240,7 @@ std::optional<Introspection::TopicType> Introspection::waitForTopicType(const st
     if (found) {
       found->reliable = all_reliable;
       found->transient_local = all_transient;
+      found->exclusive = all_exclusive;
       return found;
     }
     if (any_writer) {

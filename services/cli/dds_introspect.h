@@ -36,6 +36,7 @@ struct EndpointRecord {
   bool writer = false;
   bool reliable = false;
   bool transient_local = false;
+  bool exclusive = false;              // exclusive ownership (rotamag/dds/topic_ownership.h)
   bool has_type_object = false;        // its discovery data carried a complete TypeObject
 };
 
@@ -61,6 +62,7 @@ class Introspection : public eprosima::fastdds::dds::DomainParticipantListener {
     eprosima::fastrtps::types::TypeIdentifier id;
     bool reliable = false;         // every writer discovered so far is reliable
     bool transient_local = false;  // ... and transient-local
+    bool exclusive = false;        // every writer has exclusive ownership: a reader must ask for it to match
   };
   std::optional<TopicType> waitForTopicType(const std::string& topic, std::chrono::steady_clock::time_point deadline,
                                             std::string* why);

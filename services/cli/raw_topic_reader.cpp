@@ -32,6 +32,8 @@ RawTopicReader::RawTopicReader(Introspection& dds, const std::string& topic, con
   fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
   qos.reliability().kind = type.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
   qos.durability().kind = type.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+  // Ownership must match the writers' kind (DDS RxO); an exclusive reader hears the owning writer only.
+  if (type.exclusive) qos.ownership().kind = fdds::EXCLUSIVE_OWNERSHIP_QOS;
   qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   qos.history().depth = 64;
   qos.resource_limits().max_samples = 64;

@@ -81,6 +81,14 @@ int run(int argc, char** argv) {
   const FieldAllocator allocator = makeDriveAllocator(coils, cfg);
 
   rdds::shutdown::install();
+  // --realtime on the wall clock: the participant's receive and event threads, made next, inherit SCHED_FIFO 50,
+  // so a setpoint reaches the inbox without queueing behind the plant's or the renderer's work (the watchdog
+  // allows 4 setpoint periods); the loop itself is raised to 80 below.
+  const bool realtime_middleware = realtime && !rdds::simulatedClockFromEnvironment();
+  if (realtime_middleware) {
+    std::string why;
+    if (!tryRealtime(50, why)) spdlog::warn("[coil_drive] --realtime: middleware threads: {}", why);
+  }
   rdds::Node node("coil-drive");
   rdds::ServiceClock clock(node);  // model time when ROTAMAG_CLOCK=sim (the plant's lock-step), else the wall
   std::unique_ptr<rdds::Writer<msg::CoilCommand>> command_writer;

@@ -1,6 +1,7 @@
 // rotamag-field-planner: operator velocity commands -> seed ch.2 algorithm -> rotating-field setpoints.
 // DDS adapter around rotamag_planner (which holds the logic and is tested without DDS).
 #include <chrono>
+#include <ctime>
 #include <condition_variable>
 #include <vector>
 #include <mutex>
@@ -19,6 +20,8 @@
 #include "rotamag/planner/field_planner.h"
 #include "rotamag/planner/magnet_planner_config.h"
 #include "rotamag/planner/planner_config.h"
+#include "rotamag/planner/planner_seniority.h"
+#include "rotamag/util/realtime.h"
 #include "magnet_adapter.h"
 
 namespace rotamag {
@@ -82,9 +85,23 @@ int run(int argc, char** argv) {
   CLI::App app{"rotamag field planner: velocity commands -> rotating-field setpoints (seed ch.2)"};
   std::string config_path = configPath("planner.yaml");
   app.add_option("--config", config_path, "planner YAML file");
+  const int64_t started_unix_s = static_cast<int64_t>(std::time(nullptr));  // seniority (planner_seniority.h)
+  bool standby = false;
+  app.add_flag("--standby", standby,
+               "hot standby: steer beside the primary, the drive follows it until the primary is lost "
+               "(docs/reliability.md \"Hot standby\")");
+  bool realtime = false;
+  app.add_flag("--realtime", realtime, "run the planner and its middleware threads under SCHED_FIFO where permitted");
   CLI11_PARSE(app, argc, argv);
-
   try {
+    // --realtime on the wall clock (issue 12): set before the participant exists, so its receive threads inherit it.
+    // The drive's watchdog allows 4 setpoint periods (80 ms): a planner queued behind the plant or the renderer on a
+    // loaded machine must not be what trips it.
+    if (realtime && !dds::simulatedClockFromEnvironment()) {
+      std::string why;
+      if (!tryRealtime(60, why)) spdlog::warn("field-planner: --realtime: {}; running with normal scheduling", why);
+      else spdlog::info("field-planner: SCHED_FIFO priority 60{}", why.empty() ? ", memory locked" : " (" + why + ")");
+    }
     if (plannerRig(config_path) == "magnet") return runMagnetPlanner(config_path);
   } catch (const std::exception& e) {
     spdlog::error("field-planner: {}", e.what());
@@ -100,7 +117,7 @@ int run(int argc, char** argv) {
 
   dds::shutdown::install();
   try {
-    dds::Node node("field-planner");
+    dds::Node node(standby ? "field-planner-standby" : "field-planner");
     dds::ServiceClock clock(node);  // model time when ROTAMAG_CLOCK=sim, else the wall: every time below reads it
     Clock& clk = clock.get();
     std::mutex mutex;  // guards the planner (DDS callbacks vs the loop)
@@ -116,6 +133,12 @@ int run(int argc, char** argv) {
 
     auto setpoint_writer = node.makeWriter<msg::RotatingFieldSetpointPubSubType>(dds::topic::kFieldSetpoint, "setpoint");
     auto status_writer = node.makeWriter<msg::PlannerStatusPubSubType>(dds::topic::kPlannerStatus, "stream");
+    // Seniority decides who steers (exclusive ownership on the setpoint topic): a restarted planner is junior.
+    const uint32_t strength = plannerOwnershipStrength(started_unix_s, !standby);
+    if (!setpoint_writer->setOwnershipStrength(strength))
+      throw std::runtime_error("cannot set the setpoint writer's ownership strength");
+    spdlog::info("field-planner: {} (ownership strength {}; the longest-running planner steers)",
+                 standby ? "standby" : "primary", strength);
     NodeSink sink(node, *setpoint_writer, *status_writer);
 
     auto velocity_reader = node.makeReader<msg::VelocityCommandPubSubType>(

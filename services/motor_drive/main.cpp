@@ -61,6 +61,11 @@ int run(int argc, char** argv) {
   }
 
   rdds::shutdown::install();
+  // --realtime on the wall clock: the participant's threads inherit SCHED_FIFO 50 (see the coil drive).
+  if (realtime && !rdds::simulatedClockFromEnvironment()) {
+    std::string why;
+    if (!tryRealtime(50, why)) spdlog::warn("[motor_drive] --realtime: middleware threads: {}", why);
+  }
   rdds::Node node("motor-drive");
   rdds::ServiceClock clock(node);  // model time when ROTAMAG_CLOCK=sim (the plant's lock-step), else the wall
   auto command_writer = node.makeWriter<msg::MagnetCommandPubSubType>(rdds::topic::kMagnetCommand, "stream");

@@ -168,3 +168,14 @@ if(TARGET rotamag-localization)
     set_tests_properties(integration_fault_matrix.${t} PROPERTIES RESOURCE_LOCK stack)
   endforeach()
 endif()
+
+# Hot-standby field planner (issue 12, docs/reliability.md "Hot standby"): paced, takes turns with the stacks.
+if(TARGET rotamag-localization)
+  add_executable(integration_hot_standby hot_standby_test.cpp)
+  target_link_libraries(integration_hot_standby PRIVATE rotamag_test_support GTest::gtest_main)
+  add_dependencies(integration_hot_standby rotamag-plant-sim rotamag-coil-drive rotamag-field-planner
+                   rotamag-localization)
+  rotamag_integration_test(integration_hot_standby HotStandby.StandbyTakesOverAndARestartedPrimaryRejoinsAsJunior)
+  set_tests_properties(integration_hot_standby.HotStandby.StandbyTakesOverAndARestartedPrimaryRejoinsAsJunior
+                       PROPERTIES RESOURCE_LOCK stack)
+endif()

@@ -45,10 +45,11 @@ struct Expectation {
 };
 
 Expectation expected(const std::string& service, double watchdog) {
-  // Ramp 0.05 T/s from <= 8 mT: 0.16 s. Slack: a paced stack on two loaded cores (stalls of tens of ms, the
+  // Ramp 0.6 T/s from <= 8 mT: 0.014 s. Slack: a paced stack on two loaded cores (stalls of tens of ms, the
   // localization's frame sets) - the bound says the mechanism acted, the printed figure is the measurement.
-  constexpr double kRamp = 0.16, kSlack = 1.0;
-  if (service == "planner") return {watchdog + kRamp + kSlack, "drive watchdog (setpoints stop)"};
+  // The planner's bound stays below the localization_timeout (0.5 s), so it shows the drive's watchdog acted.
+  constexpr double kRamp = 0.02, kSlack = 1.0;
+  if (service == "planner") return {watchdog + kRamp + 0.25, "drive watchdog (setpoints stop)"};
   if (service == "drive") return {0.12 + 0.02 + kSlack, "amplifiers play the streamed 120 ms, ramp 20 ms"};
   if (service == "localization") return {0.5 + kRamp + kSlack, "planner localization_timeout 0.5 s, disable"};
   return {0.1 + 0.5 + kRamp + kSlack, "no frames -> no poses -> planner stops -> drive zeros"};
@@ -140,14 +141,14 @@ void killAndRestart(const std::string& service, const std::string& phase, double
 
 }  // namespace
 
-TEST(FaultMatrix, PlannerKilledDuringHover) { killAndRestart("planner", "hover", 0.5); }
-TEST(FaultMatrix, DriveKilledDuringHover) { killAndRestart("drive", "hover", 0.5); }
+constexpr double kShippedWatchdog = 0.08;  // deploy/config/drive.yaml: 4 setpoint periods (issue 12's <= 100 ms)
 
-// Every service x {hover, path}, at the shipped 0.5 s watchdog and at 0.08 s (4 setpoint periods: issue 12's
-// <= 100 ms for the loss of the planner).
+TEST(FaultMatrix, PlannerKilledDuringHover) { killAndRestart("planner", "hover", kShippedWatchdog); }
+TEST(FaultMatrix, DriveKilledDuringHover) { killAndRestart("drive", "hover", kShippedWatchdog); }
+
+// Every service x {hover, path} at the shipped watchdog, and the planner at the earlier 0.5 s for comparison.
 TEST(FaultMatrix, DISABLED_AllServices) {
   for (const char* service : {"planner", "drive", "localization", "plant"})
-    for (const char* phase : {"hover", "path"}) killAndRestart(service, phase, 0.5);
-  killAndRestart("planner", "hover", 0.08);
-  killAndRestart("planner", "path", 0.08);
+    for (const char* phase : {"hover", "path"}) killAndRestart(service, phase, kShippedWatchdog);
+  killAndRestart("planner", "hover", 0.5);
 }

@@ -200,6 +200,7 @@ BenchStack::~BenchStack() {
   clock_.reset();  // leaves the lock-step: the services run their shutdown in model time without the test
   node_.reset();
   if (localization_) localization_->stop();
+  if (standby_) standby_->stop();
   if (planner_) planner_->stop();
   if (drive_) drive_->stop();
   if (plant_) plant_->stop();
@@ -227,14 +228,20 @@ void BenchStack::advance(double seconds) {
 }
 
 void BenchStack::startPlanner() {
-  argv_["planner"] = {binDir() + "/rotamag-field-planner", "--config", planner_yaml_};
+  argv_["planner"] = {binDir() + "/rotamag-field-planner", "--config", planner_yaml_, "--realtime"};
   planner_ = std::make_unique<ServiceProcess>("planner", argv_["planner"], env_, scratch_ + "/planner.log");
+  if (opt_.standby_planner) {
+    if (opt_.sim_clock) throw std::invalid_argument("BenchStack: a standby planner needs the wall clock");
+    argv_["standby"] = {binDir() + "/rotamag-field-planner", "--config", planner_yaml_, "--realtime", "--standby"};
+    standby_ = std::make_unique<ServiceProcess>("standby", argv_["standby"], env_, scratch_ + "/standby.log");
+  }
 }
 
 ServiceProcess* BenchStack::service(const std::string& name) {
   if (name == "plant") return plant_.get();
   if (name == "drive") return drive_.get();
   if (name == "planner") return planner_.get();
+  if (name == "standby") return standby_.get();
   if (name == "localization") return localization_.get();
   throw std::invalid_argument("BenchStack: no service '" + name + "'");
 }
@@ -243,6 +250,7 @@ void BenchStack::restart(const std::string& name) {
   std::unique_ptr<ServiceProcess>* slot = name == "plant"          ? &plant_
                                           : name == "drive"        ? &drive_
                                           : name == "planner"      ? &planner_
+                                          : name == "standby"      ? &standby_
                                           : name == "localization" ? &localization_
                                                                    : nullptr;
   if (slot == nullptr || argv_.count(name) == 0) throw std::invalid_argument("BenchStack: cannot restart '" + name + "'");
@@ -374,7 +382,7 @@ std::vector<msg::Health> BenchStack::healthOf(const std::string& service) const 
 
 std::string BenchStack::logs() const {
   std::string s;
-  for (const ServiceProcess* p : {plant_.get(), drive_.get(), planner_.get(), localization_.get()})
+  for (const ServiceProcess* p : {plant_.get(), drive_.get(), planner_.get(), standby_.get(), localization_.get()})
     if (p) s += "---- " + p->logPath() + "\n" + p->logTail(3000) + "\n";
   return s;
 }

@@ -23,7 +23,8 @@ struct StackOptions {
   std::string name;                      // scratch folder name
   double plant_viscosity_scale = 1.0;    // plant's viscosity relative to the model the planner was calibrated on
   bool start_planner = true;
-  double drive_watchdog_timeout = 0.5;   // [s]
+  bool standby_planner = false;          // a second planner, --standby (hot standby; wall clock only)
+  double drive_watchdog_timeout = 0.08;  // [s] the shipped drive.yaml's
   double drive_stream_horizon = -1;      // [s] drive.yaml stream.horizon (0 = plain commands); < 0 = the shipped
   double field_magnitude = 0.008;        // [T] the planner's rotating-field magnitude
   bool start_localization = false;       // plant cameras + rotamag-localization (closed loop)
@@ -59,6 +60,7 @@ class BenchStack {
   ServiceProcess* plant() { return plant_.get(); }
   ServiceProcess* drive() { return drive_.get(); }
   ServiceProcess* planner() { return planner_.get(); }
+  ServiceProcess* standbyPlanner() { return standby_.get(); }
   const std::string& scratch() const { return scratch_; }
   double plannerWeight() const { return weight_; }
   double plannerFreeSinkingSpeed() const { return free_sinking_; }  // d11 W [m/s] of the planner's model
@@ -110,7 +112,7 @@ class BenchStack {
   std::map<std::string, std::string> env_;
   void startPlanner();
   void runAxisResponseCalibration(double timeout_s);  // on this stack: its calibration file gains axis_response
-  std::unique_ptr<ServiceProcess> plant_, drive_, planner_, localization_;
+  std::unique_ptr<ServiceProcess> plant_, drive_, planner_, standby_, localization_;
   std::map<std::string, std::vector<std::string>> argv_;  // of each service, for restart()
   int restarts_ = 0;
   std::unique_ptr<dds::Writer<msg::PositionGoal>> goal_;

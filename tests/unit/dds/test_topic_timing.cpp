@@ -16,6 +16,7 @@
 #include "rotamag/dds/topic_timing.h"
 #include "rotamag/msg/coil.h"
 #include "rotamag/msg/coilPubSubTypes.h"
+#include "rotamag/msg/devicePubSubTypes.h"
 
 namespace rotamag::dds {
 namespace {
@@ -39,10 +40,11 @@ void writeFor(W& w, T& sample, int n, std::chrono::milliseconds period) {
   }
 }
 
-TEST(TopicTiming, ShippedValuesAreThreeNominalPeriods) {
-  // planner.yaml rate_hz 50, cameras frame_rate 30, drive status_rate_hz 50 (the shipped configs).
-  EXPECT_EQ(topicTiming(topic::kFieldSetpoint).deadline, 60ms);
-  EXPECT_EQ(topicTiming(topic::kMagnetSetpoint).deadline, 60ms);
+TEST(TopicTiming, ShippedValuesAreThreeNominalPeriodsSetpointsTwo) {
+  // planner.yaml rate_hz 50, cameras frame_rate 30, drive status_rate_hz 50 (the shipped configs). Setpoints:
+  // 2 periods, so a standby planner takes over inside the drive's 80 ms watchdog (topic_timing.cpp).
+  EXPECT_EQ(topicTiming(topic::kFieldSetpoint).deadline, 40ms);
+  EXPECT_EQ(topicTiming(topic::kMagnetSetpoint).deadline, 40ms);
   EXPECT_EQ(topicTiming(topic::kDevicePose).deadline, 100ms);
   EXPECT_EQ(topicTiming(topic::kDriveStatus).liveliness_lease, 60ms);
   EXPECT_EQ(topicTiming(topic::kMagnetDriveStatus).liveliness_lease, 60ms);
@@ -97,15 +99,17 @@ TEST_F(TopicTimingTest, StoppedWriterLosesLivelinessWhileItsProcessLives) {
   EXPECT_TRUE(eventually([&] { return planner.counter(counter) >= lost + 1; }, 5s));
 }
 
+// (The setpoint topics are exclusive-ownership too, which a default reader does not match by design:
+// test_topic_ownership.cpp. The pose stream offers a deadline and is shared.)
 TEST_F(TopicTimingTest, DefaultQosReaderStillMatches) {
   onDomain(232);
-  Node planner(uniqueService("timing-planner"));
+  Node localization(uniqueService("timing-localization"));
   Node tool(uniqueService("timing-tool"));
-  auto w = planner.makeWriter<msg::RotatingFieldSetpointPubSubType>(topic::kFieldSetpoint, "setpoint");
+  auto w = localization.makeWriter<msg::DevicePosePubSubType>(topic::kDevicePose, "stream");
   // An outside tool: Fast DDS defaults (deadline infinite, automatic liveliness, best effort).
-  fdds::TypeSupport type(new msg::RotatingFieldSetpointPubSubType());
+  fdds::TypeSupport type(new msg::DevicePosePubSubType());
   ASSERT_EQ(type.register_type(tool.participant()), eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
-  fdds::Topic* t = tool.participant()->create_topic(topic::kFieldSetpoint, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  fdds::Topic* t = tool.participant()->create_topic(topic::kDevicePose, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
   ASSERT_NE(t, nullptr);
   fdds::Subscriber* sub = tool.participant()->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   ASSERT_NE(sub, nullptr);

@@ -9,6 +9,7 @@
 #include <tuple>
 #include <unistd.h>
 
+#include "behaviour_config.h"
 #include "rotamag/config/coil_config.h"
 #include "rotamag/drive/analog_input.h"
 #include "rotamag/drive/drive_config.h"
@@ -20,6 +21,8 @@
 
 namespace rotamag::drive {
 namespace {
+
+using testing::behaviourConfig;
 
 AnalogInputScale twelveBit() {
   AnalogInputScale s;
@@ -170,7 +173,7 @@ TEST(DriveConfig, MeasureErrorsNameTheKey) {
 // from the commanded ones; a port that does not leaves currents_measured false.
 TEST(DriveController, MeasuredCurrentsSurfaceInTheStatus) {
   const CoilConfig coils = defaultCoilConfig();
-  DriveConfig cfg;
+  const DriveConfig cfg = behaviourConfig();
   const FieldAllocator allocator = makeDriveAllocator(coils, cfg);
   FieldSetpoint sp;
   sp.axis = Vec3(0.2, 0.3, 1).normalized();

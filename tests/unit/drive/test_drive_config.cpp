@@ -47,7 +47,8 @@ TEST(DriveConfig, ShippedFileLoads) {
   const DriveConfig c = loadDriveConfig(configPath("drive.yaml"));
   EXPECT_EQ(c.port, "sim");
   EXPECT_DOUBLE_EQ(c.rate_hz, 1000);
-  EXPECT_DOUBLE_EQ(c.watchdog_timeout, 0.5);
+  EXPECT_DOUBLE_EQ(c.watchdog_timeout, 0.08);
+  EXPECT_DOUBLE_EQ(c.ramp_down_rate, 0.6);
   EXPECT_NEAR(c.max_omega, 2 * kPi * 30, 1e-6);
   EXPECT_DOUBLE_EQ(c.max_field, 0.012);
   EXPECT_NEAR(c.max_axis_rate, kPi / 2, 1e-6);

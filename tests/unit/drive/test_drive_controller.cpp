@@ -7,12 +7,15 @@
 #include <cstdio>
 #include <random>
 
+#include "behaviour_config.h"
 #include "rotamag/config/coil_config.h"
 #include "rotamag/drive/drive_controller.h"
 #include "rotamag/drive/recording_coil_port.h"
 
 namespace rotamag::drive {
 namespace {
+
+using testing::behaviourConfig;
 
 // Seed ch.2 Table 1, per pair: inner (x), middle (y), outer (z). Independent of the coil model code.
 constexpr double kTable1R[3] = {0.5, 0.9, 1.6};            // [Ohm]
@@ -26,7 +29,7 @@ CoilConfig coilsWithSupply(double supply_voltage) {
 }
 
 struct Rig {
-  explicit Rig(const CoilConfig& coils = defaultCoilConfig(), DriveConfig cfg = {})
+  explicit Rig(const CoilConfig& coils = defaultCoilConfig(), DriveConfig cfg = behaviourConfig())
       : config(cfg), allocator(makeDriveAllocator(coils, cfg)), port(200000), drive(cfg, allocator, port) {}
   void run(double seconds) {
     const int n = static_cast<int>(std::lround(seconds * config.rate_hz));
@@ -175,6 +178,30 @@ TEST(DriveController, HeartbeatKeepsRunning) {
   }
   EXPECT_EQ(rig.drive.mode(), DriveMode::kRunning);
   EXPECT_EQ(rig.drive.status().watchdog_trips, 0u);
+}
+
+// Issue 12: with the shipped defaults (watchdog 4 setpoint periods, 0.6 T/s ramp) a 50 Hz setpoint stream keeps
+// the drive running, and once it stops every channel is at 0 A within 100 ms of the last setpoint.
+TEST(DriveController, ShippedTimingSafeWithin100ms) {
+  Rig rig(defaultCoilConfig(), DriveConfig{});
+  double last_setpoint = 0;
+  for (int k = 0; k < 100; ++k) {  // 2 s at 50 Hz: the soft start reaches 8 mT (0.02 T/s)
+    rig.send(rotating(Vec3(0, 1, 1), 30.0, 0.008));
+    last_setpoint = rig.t;
+    rig.run(0.02);
+  }
+  ASSERT_EQ(rig.drive.mode(), DriveMode::kRunning);
+  ASSERT_EQ(rig.drive.status().watchdog_trips, 0u);
+  ASSERT_GT(rig.port.last().currents.cwiseAbs().maxCoeff(), 1.0);
+  double safe_at = -1;
+  for (int k = 0; k < 1000 && safe_at < 0; ++k) {
+    rig.tickOnce();
+    if (rig.port.last().currents.cwiseAbs().maxCoeff() < 1e-9) safe_at = rig.t - last_setpoint;
+  }
+  ASSERT_GT(safe_at, 0) << "never at 0 A";
+  EXPECT_GT(safe_at, rig.config.watchdog_timeout);  // the watchdog, not something earlier, acted
+  EXPECT_LE(safe_at, 0.100);
+  EXPECT_EQ(rig.drive.status().watchdog_trips, 1u);
 }
 
 // DriveControl disable: ramp to zero, then exact zeros with the output disabled every tick (zero()); setpoints

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "behaviour_config.h"
 #include "rotamag/config/coil_config.h"
 #include "rotamag/drive/drive_controller.h"
 #include "rotamag/drive/recording_coil_port.h"
@@ -15,6 +16,8 @@
 
 namespace rotamag::drive {
 namespace {
+
+using testing::behaviourConfig;
 
 // Seed ch.2 Table 1, per pair (independent of the coil model code).
 constexpr double kTable1R[3] = {0.5, 0.9, 1.6};               // [Ohm]
@@ -106,7 +109,7 @@ FieldSetpoint rotating(const Vec3& axis, double omega, double magnitude) {
 
 // A coil drive on a streaming recording port (the schedules it writes are kept).
 struct StreamRig {
-  explicit StreamRig(DriveConfig cfg = {}, bool stream = true)
+  explicit StreamRig(DriveConfig cfg = behaviourConfig(), bool stream = true)
       : config(cfg), allocator(makeDriveAllocator(defaultCoilConfig(), cfg)), port(0), drive(init(cfg, stream)) {}
   DriveController init(const DriveConfig& cfg, bool stream) {
     if (stream) port.takeSchedules();

@@ -27,6 +27,7 @@
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <spdlog/spdlog.h>
 
+#include "rotamag/dds/topic_ownership.h"
 #include "rotamag/dds/topic_timing.h"
 #include "rotamag/msg/health.h"
 #include "rotamag/msg/healthPubSubTypes.h"
@@ -318,6 +319,10 @@ fdds::DataWriter* Node::createWriter(fdds::Topic* t, const std::string& role) {
   // Offered always, on either clock (rotamag/dds/topic_timing.h: the RxO rule).
   const TopicTiming timing = topicTiming(t->get_name());
   if (timing.deadline.count() > 0) qos.deadline().period = durationOf(timing.deadline);
+  if (exclusiveOwnership(t->get_name())) {  // strength 0 until the writer sets one (Writer::setOwnershipStrength)
+    qos.ownership().kind = fdds::EXCLUSIVE_OWNERSHIP_QOS;
+    qos.ownership_strength().value = 0;
+  }
   if (timing.liveliness_lease.count() > 0) {
     qos.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
     qos.liveliness().lease_duration = durationOf(timing.liveliness_lease);
@@ -339,6 +344,7 @@ fdds::DataReader* Node::createReader(fdds::Topic* t, const std::string& role, fd
     throw std::runtime_error("DataReader profile '" + profile + "' is missing from " + profilesFile());
   }
   fdds::StatusMask mask = fdds::StatusMask::data_available() << fdds::StatusMask::requested_incompatible_qos();
+  if (exclusiveOwnership(t->get_name())) qos.ownership().kind = fdds::EXCLUSIVE_OWNERSHIP_QOS;
   // Requested on the wall clock only: lock-step peers pause by design (rotamag/dds/topic_timing.h).
   const TopicTiming timing = topicTiming(t->get_name());
   if (!lockstep_ && timing.deadline.count() > 0) {
@@ -626,3 +632,14 @@ void Node::publishHealthNow() {
 }
 
 }  // namespace rotamag::dds
+
+namespace rotamag::dds::detail {
+
+bool setOwnershipStrength(fdds::DataWriter* w, uint32_t strength) {
+  fdds::DataWriterQos qos = w->get_qos();
+  if (qos.ownership().kind != fdds::EXCLUSIVE_OWNERSHIP_QOS) return false;
+  qos.ownership_strength().value = strength;
+  return w->set_qos(qos) == ReturnCode_t::RETCODE_OK;
+}
+
+}  // namespace rotamag::dds::detail

@@ -102,6 +102,8 @@ struct SampleCount {
   uint64_t offset = 0;           // reader: samples of the totals it will never see (Node::awaitCounts only)
   uint64_t delivered = 0;        // reader, lock-step: deferred samples delivered (Node::runDeferred only)
 };
+// Sets a writer's ownership strength (exclusive-ownership topics only); false if the topic is shared or DDS refused.
+bool setOwnershipStrength(eprosima::fastdds::dds::DataWriter* w, uint32_t strength);
 }  // namespace detail
 
 // Typed writer. write() stamps header.stamp_ns (if the caller left it 0) and header.seq.
@@ -116,6 +118,9 @@ class Writer {
   int matched() const;               // matched readers
   bool waitForMatch(std::chrono::milliseconds timeout, int count = 1) const;
   uint64_t written() const { return written_.load(); }
+  // Exclusive-ownership topics (rotamag/dds/topic_ownership.h): readers hear the alive writer of highest
+  // strength. False if the topic is shared or the middleware refused.
+  bool setOwnershipStrength(uint32_t strength);
 
  private:
   Node* node_;

@@ -49,6 +49,12 @@ bool Writer<T>::write(T& sample) {
 }
 
 template <class T>
+bool Writer<T>::setOwnershipStrength(uint32_t strength) {
+  std::lock_guard<std::mutex> lock(link_->mutex);
+  return link_->node != nullptr && detail::setOwnershipStrength(writer_, strength);
+}
+
+template <class T>
 int Writer<T>::matched() const {
   std::lock_guard<std::mutex> lock(link_->mutex);
   if (link_->node == nullptr) return 0;

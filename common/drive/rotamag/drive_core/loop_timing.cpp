@@ -1,13 +1,8 @@
 #include "rotamag/drive_core/loop_timing.h"
 
-#include <sched.h>
-#include <sys/mman.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 
 namespace rotamag::drive {
 namespace {
@@ -99,22 +94,6 @@ std::string PeriodicLoop::summary() const {
                 period_error_.quantile(0.99) * 1e6, period_error_.max() * 1e6, wake_latency_.quantile(0.99) * 1e6,
                 static_cast<unsigned long long>(overruns_));
   return buf;
-}
-
-bool tryRealtime(int priority, std::string& why) {
-  sched_param p{};
-  p.sched_priority = std::clamp(priority, sched_get_priority_min(SCHED_FIFO), sched_get_priority_max(SCHED_FIFO));
-  if (sched_setscheduler(0, SCHED_FIFO, &p) != 0) {
-    why = std::string("SCHED_FIFO not permitted: ") + std::strerror(errno) +
-          " (needs CAP_SYS_NICE or an rtprio limit in /etc/security/limits.conf)";
-    return false;
-  }
-  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
-    why = std::string("SCHED_FIFO set, but mlockall failed: ") + std::strerror(errno);
-    return true;
-  }
-  why.clear();
-  return true;
 }
 
 }  // namespace rotamag::drive

@@ -8,6 +8,7 @@
 #include <time.h>
 
 #include "rotamag/clock/clock.h"
+#include "rotamag/util/realtime.h"
 
 namespace rotamag::drive {
 
@@ -65,7 +66,6 @@ class PeriodicLoop {
 
 using rotamag::monotonicNs;  // CLOCK_MONOTONIC now [ns]
 
-// Tries SCHED_FIFO at `priority` and locks memory; false with the reason if not permitted.
-bool tryRealtime(int priority, std::string& why);
+using rotamag::tryRealtime;  // rotamag/util/realtime.h
 
 }  // namespace rotamag::drive

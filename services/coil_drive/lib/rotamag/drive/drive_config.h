@@ -40,8 +40,8 @@ struct DriveConfig {
   double rate_hz = 1000;             // loop rate
   double status_rate_hz = 50;        // rotamag/drive/status rate
   double state_rate_hz = 200;        // rotamag/coil/state rate, published only when the port measures
-  double watchdog_timeout = 0.5;     // [s] no valid setpoint for this long -> ramp to zero
-  double ramp_down_rate = 0.05;      // [T/s] watchdog / disable ramp
+  double watchdog_timeout = 0.08;    // [s] no valid setpoint for this long -> ramp to zero (4 setpoint periods)
+  double ramp_down_rate = 0.6;       // [T/s] watchdog / disable ramp (12 mT in 20 ms)
   double shutdown_ramp_time = 0.2;   // [s] SIGINT/SIGTERM: ramp to zero within this time
   double max_axis_rate = kPi / 2;    // [rad/s]
   double max_omega_accel = 2 * kPi * 60;  // [rad/s^2]
