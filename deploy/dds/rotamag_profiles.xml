@@ -9,6 +9,7 @@
     rotamag.participant.lab              OPT-IN. Lab network: SPDP multicast restricted to ONE interface (the
                                          whitelisted address below; edit it to your lab NIC's address).
     rotamag.participant.discovery_client OPT-IN. Discovery-server client (server: fastdds discovery -i 0 -l <ip> -p 11811).
+    rotamag.participant.secure           OPT-IN. rotamag.participant with DDS-Security (docs/security.md).
   Select one with ROTAMAG_DDS_PARTICIPANT_PROFILE=<name>; point at another file with ROTAMAG_DDS_PROFILES=<path>.
 
   Endpoints: rotamag.<role>.writer / rotamag.<role>.reader for role in command, setpoint, stream, state, frame.
@@ -186,6 +187,70 @@
             </leaseAnnouncement>
           </discovery_config>
         </builtin>
+      </rtps>
+    </participant>
+
+    <!-- OPT-IN: DDS-Security on this host's default transports (docs/security.md). The rotamag.participant profile plus
+         the builtin plugins: PKI-DH authentication, Access-Permissions access control, AES-GCM-GMAC encryption.
+         The files come from ROTAMAG_SECURITY_DIR (deploy/security/make_lab_ca.sh) and the identity
+         ROTAMAG_SECURITY_IDENTITY (default: the service's name); rotamag::dds::Node adds their paths. -->
+    <participant profile_name="rotamag.participant.secure">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>rotamag.shm</transport_id>
+          <transport_id>rotamag.udp.loopback</transport_id>
+        </userTransports>
+        <sendSocketBufferSize>4194304</sendSocketBufferSize>
+        <listenSocketBufferSize>4194304</listenSocketBufferSize>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>SIMPLE</discoveryProtocol>
+            <leaseDuration>
+              <sec>3</sec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>1</sec>
+            </leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period>
+                <nanosec>100000000</nanosec>
+              </period>
+            </initialAnnouncements>
+          </discovery_config>
+          <avoid_builtin_multicast>true</avoid_builtin_multicast>
+          <metatrafficUnicastLocatorList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </initialPeersList>
+        </builtin>
+        <propertiesPolicy>
+          <properties>
+            <property>
+              <name>dds.sec.auth.plugin</name>
+              <value>builtin.PKI-DH</value>
+            </property>
+            <property>
+              <name>dds.sec.access.plugin</name>
+              <value>builtin.Access-Permissions</value>
+            </property>
+            <property>
+              <name>dds.sec.crypto.plugin</name>
+              <value>builtin.AES-GCM-GMAC</value>
+            </property>
+          </properties>
+        </propertiesPolicy>
       </rtps>
     </participant>
 

@@ -168,3 +168,17 @@ if(TARGET rotamag-localization)
     set_tests_properties(integration_fault_matrix.${t} PROPERTIES RESOURCE_LOCK stack)
   endforeach()
 endif()
+
+# DDS-Security (issue 11, docs/security.md): intruders judged at the plant and the drive, roles, the closed loop under
+# the secure profile. Certificates are made at test time by deploy/security/make_lab_ca.sh.
+if(TARGET rotamag-localization)
+  add_executable(integration_security security_test.cpp)
+  target_link_libraries(integration_security PRIVATE rotamag_test_support GTest::gtest_main)
+  add_dependencies(integration_security rotamag-plant-sim rotamag-coil-drive rotamag-field-planner rotamag-localization)
+  foreach(t Security.PlantAcceptsNoCoilCommandsFromIntruders Security.DriveAcceptsNoSetpointsFromIntruders
+            Security.RolesBoundWhatAnIdentityMayWrite Security.ClosedLoopHoverHoldsUnderTheSecureProfile)
+    rotamag_integration_test(integration_security ${t})
+  endforeach()
+  set_tests_properties(integration_security.Security.ClosedLoopHoverHoldsUnderTheSecureProfile PROPERTIES
+                       RESOURCE_LOCK stack)
+endif()

@@ -27,6 +27,7 @@
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <spdlog/spdlog.h>
 
+#include "rotamag/dds/security.h"
 #include "rotamag/dds/topic_timing.h"
 #include "rotamag/msg/health.h"
 #include "rotamag/msg/healthPubSubTypes.h"
@@ -155,6 +156,8 @@ struct Node::Impl {
   std::vector<std::pair<std::shared_ptr<detail::SampleCount>, std::function<void()>>> deferred;
   std::vector<char> deferred_held;  // parallel to deferred: held back at the previous tick already
   std::mutex delivery_mutex;
+
+  std::unique_ptr<fdds::DomainParticipantListener> security_listener;  // secure profile only (rotamag/dds/security.h)
 };
 
 namespace {
@@ -193,8 +196,15 @@ Node::Node(const std::string& service_name) : impl_(std::make_unique<Impl>()), s
   qos.name(service_);
   // TypeLookup server: answers `rotamag echo`/`hz` for the types nested in a topic type (docs/dds.md "Type lookup").
   qos.wire_protocol().builtin.typelookup_config.use_server = true;
-  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_), qos, nullptr,
-                                             fdds::StatusMask::none());
+  // DDS-Security (docs/security.md): this service's certificate and signed documents; rejected peers logged, counted.
+  std::string identity;
+  if (securityEnabled(qos)) {
+    identity = securityIdentity(service_);
+    addSecurityFiles(qos, identity);
+    impl_->security_listener = makeSecurityListener(service_, [this] { count("security_rejected_participants"); });
+  }
+  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_), qos,
+                                             impl_->security_listener.get(), fdds::StatusMask::none());
   if (participant_ == nullptr) {
     throw std::runtime_error("cannot create DDS participant '" + service_ + "' on domain " + std::to_string(domain_) +
                              " with profile '" + profile + "'");
@@ -216,7 +226,8 @@ Node::Node(const std::string& service_name) : impl_(std::make_unique<Impl>()), s
     throw;
   }
   impl_->health_thread = std::thread([this] { healthLoop(); });
-  spdlog::info("[{}] DDS participant up: domain {}, profile '{}' from {}", service_, domain_, profile, file);
+  spdlog::info("[{}] DDS participant up: domain {}, profile '{}' from {}{}", service_, domain_, profile, file,
+               identity.empty() ? "" : ", DDS-Security identity '" + identity + "'");
 }
 
 Node::~Node() { teardown(); }
