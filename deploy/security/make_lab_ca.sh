@@ -15,6 +15,7 @@
 #   DIR/identities/NAME/{cert.pem,key.pem,permissions.p7s}
 # The CA private keys (DIR/ca/*.key) never go to a host that runs a service.
 set -euo pipefail
+set -f  # no globbing: topic patterns (rotamag/bench/*) are written as they are, never expanded against files
 
 # Days a certificate / permissions grant is valid.
 VALID_DAYS=${ROTAMAG_SECURITY_VALID_DAYS:-3650}
@@ -23,6 +24,7 @@ ORG=${ROTAMAG_SECURITY_ORG:-rotamag-lab}
 # What each role may WRITE (publish). Everyone may read every rotamag topic (governance: read access control off;
 # data and submessages encrypted, so only authenticated participants of this CA hold the keys).
 # Every identity may write its own rotamag/health and the simulated clock's rotamag/clock/ack.
+# latency: the ping/pong topics of tests/benchmarks/bench_dds_latency only.
 declare -A ROLE_TOPICS=(
   [planner]="rotamag/field/setpoint rotamag/magnet/setpoint rotamag/planner/status rotamag/magnet/planner_status"
   [drive]="rotamag/coil/command rotamag/magnet/command rotamag/drive/status rotamag/magnet/drive_status"
@@ -32,6 +34,7 @@ declare -A ROLE_TOPICS=(
   [localization]="rotamag/device/pose"
   [operator]="rotamag/drive/control rotamag/device/velocity_command rotamag/device/goal rotamag/magnet/task"
   [observer]=""
+  [latency]="rotamag/bench/*"
 )
 COMMON_TOPICS="rotamag/health rotamag/clock/ack"
 
@@ -50,6 +53,7 @@ LAB_IDENTITIES=(
   "scenario:operator"
   "bench:observer"
   "rotamag-calibrate:planner"
+  "latency-bench:latency"
 )
 
 die() { echo "make_lab_ca.sh: $*" >&2; exit 2; }

@@ -2,7 +2,9 @@
 // Self-timed ping-pong: node "ping" writes a small VelocityCommand, node "echo" writes it back from its reader
 // callback; the time from write() to the pong's arrival at the waiting thread is one round trip (one-way ≈ RTT/2).
 //
-//   bench_dds_latency [--iterations N] [--role stream|command] [--processes 1|2]
+//   bench_dds_latency [--iterations N] [--role stream|command] [--processes 1|2] [--profile NAME]
+//     --profile: participant profile (ROTAMAG_DDS_PARTICIPANT_PROFILE), e.g. rotamag.participant.secure; a secure
+//       profile uses the identity ROTAMAG_SECURITY_IDENTITY (default latency-bench, role latency; docs/security.md)
 //     --processes 1: both Nodes in this process (intra-process delivery)
 //     --processes 2: the echo Node in a forked child (SHM / data-sharing between processes, as services run)
 // Domain: ROTAMAG_DOMAIN_ID if set, else 200 + pid % 31 so it never disturbs a bench on domain 0.
@@ -34,6 +36,7 @@ struct Options {
   int iterations = 10000;
   std::string role = "stream";
   int processes = 1;
+  std::string profile;  // empty: ROTAMAG_DDS_PARTICIPANT_PROFILE or the default
 };
 
 Options parse(int argc, char** argv) {
@@ -53,8 +56,10 @@ Options parse(int argc, char** argv) {
       o.role = next();
     } else if (a == "--processes") {
       o.processes = std::stoi(next());
+    } else if (a == "--profile") {
+      o.profile = next();
     } else {
-      std::fprintf(stderr, "usage: %s [--iterations N] [--role stream|command] [--processes 1|2]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--iterations N] [--role stream|command] [--processes 1|2] [--profile NAME]\n", argv[0]);
       std::exit(2);
     }
   }
@@ -95,6 +100,9 @@ int main(int argc, char** argv) {
   if (std::getenv("ROTAMAG_DOMAIN_ID") == nullptr) {
     ::setenv("ROTAMAG_DOMAIN_ID", std::to_string(200 + ::getpid() % 31).c_str(), 1);
   }
+  if (!opt.profile.empty()) ::setenv("ROTAMAG_DDS_PARTICIPANT_PROFILE", opt.profile.c_str(), 1);
+  // Both sides share one enrolled identity under a secure profile (its node names carry the pid).
+  if (std::getenv("ROTAMAG_SECURITY_IDENTITY") == nullptr) ::setenv("ROTAMAG_SECURITY_IDENTITY", "latency-bench", 1);
   const std::string suffix = std::to_string(::getpid());
   const std::string ping_topic = "rotamag/bench/ping/" + suffix;
   const std::string pong_topic = "rotamag/bench/pong/" + suffix;
@@ -171,8 +179,8 @@ int main(int argc, char** argv) {
   }
   const double p50 = percentile(rtt_us, 0.50);
   const double p99 = percentile(rtt_us, 0.99);
-  std::printf("bench_dds_latency role=%s processes=%d iterations=%zu lost=%d\n", opt.role.c_str(), opt.processes,
-              rtt_us.size(), lost);
+  std::printf("bench_dds_latency role=%s processes=%d profile=%s iterations=%zu lost=%d\n", opt.role.c_str(),
+              opt.processes, rotamag::dds::participantProfile().c_str(), rtt_us.size(), lost);
   std::printf("  round trip  p50 %8.1f us   p99 %8.1f us   min %8.1f us   max %8.1f us\n", p50, p99,
               *std::min_element(rtt_us.begin(), rtt_us.end()), *std::max_element(rtt_us.begin(), rtt_us.end()));
   std::printf("  one-way     p50 %8.1f us   p99 %8.1f us   (half the round trip)\n", p50 / 2.0, p99 / 2.0);
