@@ -10,7 +10,7 @@ PACKAGES=(
   libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcomedi-dev
-  python3 iproute2 procps
+  python3 iproute2 procps openssl
 )
 # Test-only tools (deploy/test.sh): docker-compose validates the bench's compose files (no engine needed).
 # deploy/Dockerfile passes --no-test-tools: the image builds and runs rotamag, it runs no tests.

@@ -8,12 +8,16 @@
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <iterator>
+#include <map>
 #include <fstream>
 #include <memory>
 #include <mutex>
 #include <sstream>
 #include <string>
 #include <thread>
+
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -344,30 +348,75 @@ TEST(Security, RolesBoundWhatAnIdentityMayWrite) {
   }
 }
 
-// The closed loop over cameras and localization holds a hover under the secure profile (every service and this
-// test's node authenticated and encrypted), within the same +-50 um as tests/integration/closed_loop_test.cpp.
-TEST(Security, ClosedLoopHoverHoldsUnderTheSecureProfile) {
-  const std::string scratch = scratchDir("security_closed_loop_" + std::to_string(rdds::domainFromEnvironment()));
-  const Credentials creds = makeCredentials(scratch);
-  setenv("ROTAMAG_DDS_PARTICIPANT_PROFILE", kSecure, 1);
-  setenv("ROTAMAG_SECURITY_DIR", creds.lab.c_str(), 1);
+namespace {
+
+// CPU seconds (user + system) a process has used so far, from /proc/<pid>/stat; -1 if it cannot be read.
+double cpuSeconds(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto close = text.rfind(')');  // the command name may hold spaces
+  if (close == std::string::npos) return -1;
+  std::istringstream fields(text.substr(close + 2));
+  std::string f;
+  unsigned long long utime = 0, stime = 0;
+  for (int i = 3; i <= 15 && fields >> f; ++i) {
+    if (i == 14) utime = std::stoull(f);
+    if (i == 15) stime = std::stoull(f);
+  }
+  return static_cast<double>(utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
+// Open-loop hover, then the closed loop holds the localized position (plant with cameras, localization, coil drive,
+// field planner and this test's node, on the simulated clock); returns max |p - goal| [m] over 10 s and prints
+// each service's CPU seconds per model second over the hold (the cost of the profile).
+double hoverUnder(const std::string& profile, const std::string& lab, const std::string& name) {
+  setenv("ROTAMAG_DDS_PARTICIPANT_PROFILE", profile.c_str(), 1);
+  if (lab.empty()) unsetenv("ROTAMAG_SECURITY_DIR"); else setenv("ROTAMAG_SECURITY_DIR", lab.c_str(), 1);
   unsetenv("ROTAMAG_SECURITY_IDENTITY");
-  StackOptions o{"security_closed_loop"};
+  StackOptions o{name};
   o.start_localization = true;
   BenchStack s(o);
   s.waitReady(60.0);
   const Vec3 p0 = holdWhereItIs(s, 3);
   s.advance(8);
+  const char* services[] = {"plant", "drive", "planner", "localization"};
+  std::map<std::string, double> cpu0;
+  for (const char* svc : services) cpu0[svc] = cpuSeconds(s.service(svc)->pid());
+  const auto wall0 = std::chrono::steady_clock::now();
   const auto hold = s.record(10.0);
-  ASSERT_GT(hold.size(), 500u) << s.logs();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  if (hold.size() < 500) throw std::runtime_error("too few ground-truth samples\n" + s.logs());
+  const double model = hold.back().t - hold.front().t;
+  std::string cpu;
+  for (const char* svc : services)
+    cpu += std::string(" ") + svc + " " + std::to_string((cpuSeconds(s.service(svc)->pid()) - cpu0[svc]) / model).substr(0, 5);
   double worst = 0;
   for (const auto& h : hold) worst = std::max(worst, (h.p - p0).norm());
-  std::printf("[security] secure closed-loop hover: max |p - goal| = %.1f um over %.1f s (%zu samples)\n",
-              worst * 1e6, hold.back().t - hold.front().t, hold.size());
-  EXPECT_LT(worst, 50e-6) << "hover not held";
-  for (const char* svc : {"plant", "drive", "planner", "localization"}) {
+  std::printf("[security] %s closed-loop hover: max |p - goal| = %.1f um over %.1f s model time (%zu samples, %.1f s "
+              "wall); CPU s per model s:%s\n", profile.c_str(), worst * 1e6, model, hold.size(), wall, cpu.c_str());
+  for (const char* svc : services) {
     const std::string log = slurp(s.service(svc)->logPath());
-    EXPECT_NE(log.find("DDS-Security identity"), std::string::npos) << svc << " did not run secure";
+    const bool secure = log.find("DDS-Security identity") != std::string::npos;
+    EXPECT_EQ(secure, !lab.empty()) << svc << (secure ? " ran secure" : " did not run secure");
     EXPECT_EQ(log.find("REJECTED"), std::string::npos) << svc << " rejected a lab participant";
   }
+  unsetenv("ROTAMAG_DDS_PARTICIPANT_PROFILE");
+  unsetenv("ROTAMAG_SECURITY_DIR");
+  return worst;
+}
+
+}  // namespace
+
+// The closed loop holds a hover under the secure profile (every service and this test's node authenticated and
+// encrypted, 1.2 MB camera frames included), within the same +-50 um as tests/integration/closed_loop_test.cpp.
+TEST(Security, ClosedLoopHoverHoldsUnderTheSecureProfile) {
+  const std::string scratch = scratchDir("security_closed_loop_" + std::to_string(rdds::domainFromEnvironment()));
+  const Credentials creds = makeCredentials(scratch);
+  EXPECT_LT(hoverUnder(kSecure, creds.lab, "security_closed_loop"), 50e-6) << "hover not held";
+}
+
+// A bench, not a test: the same hover on the default profile, for the CPU comparison in docs/security.md
+// (--gtest_also_run_disabled_tests).
+TEST(Security, DISABLED_ClosedLoopHoverPlainProfileForComparison) {
+  EXPECT_LT(hoverUnder(kPlain, "", "security_closed_loop_plain"), 50e-6) << "hover not held";
 }
