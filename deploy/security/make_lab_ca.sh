@@ -48,6 +48,7 @@ LAB_IDENTITIES=(
   "field-planner-standby:planner"
   "rotamag-cli:operator"
   "rotamag-cli-status:operator"
+  "rotamag-cli-monitor:observer"
   "rotamag-teleop:operator"
   "rotamag-replay:operator"
   "scenario:operator"

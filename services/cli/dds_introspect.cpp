@@ -20,6 +20,7 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include "rotamag/dds/node.h"
+#include "rotamag/dds/security.h"
 
 namespace rotamag::cli {
 
@@ -79,6 +80,10 @@ Introspection::Introspection() {
     throw std::runtime_error("DDS participant profile '" + profile + "' not found in '" + file + "'");
   }
   qos.name("rotamag-cli-monitor");
+  // Under the secure profile the monitor is an enrolled identity too (docs/security.md; role observer: reads all).
+  if (rotamag::dds::securityEnabled(qos)) {
+    rotamag::dds::addSecurityFiles(qos, rotamag::dds::securityIdentity("rotamag-cli-monitor"));
+  }
   // A TypeLookup client: asks the writers' participants (servers, rotamag/dds/node.cpp) for nested types.
   qos.wire_protocol().builtin.typelookup_config.use_client = true;
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_), qos, this, fdds::StatusMask::none());

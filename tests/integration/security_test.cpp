@@ -339,6 +339,13 @@ TEST(Security, RolesBoundWhatAnIdentityMayWrite) {
   EXPECT_NO_THROW(drive->makeWriter<msg::CoilCommandPubSubType>(rdds::topic::kCoilCommand, "stream"));
   EXPECT_THROW(drive->makeWriter<msg::RotatingFieldSetpointPubSubType>(rdds::topic::kFieldSetpoint, "setpoint"),
                std::runtime_error);
+  // The secure profile without ROTAMAG_SECURITY_DIR: a clear error naming the variable.
+  try {
+    nodeAs("coil-drive", kSecure);
+    ADD_FAILURE() << "a secure Node without ROTAMAG_SECURITY_DIR was made";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("ROTAMAG_SECURITY_DIR"), std::string::npos) << e.what();
+  }
   // An identity that was never enrolled: a clear error naming the file and how to enrol.
   try {
     nodeAs("field-planner", kSecure, scratch + "/lab");
