@@ -254,6 +254,9 @@ void judgeAtReceiver(const std::string& scratch_name, const std::string& service
     bool actuated_once = false;
     const Attempt a = writeActuation(*node, 3.0, true, true, [&] { actuated_once = actuated_once || actuated(); });
     ASSERT_GT(a.commands_written + a.setpoints_written, 0u) << in.what;
+    // The evidence, while the intruder is still there: a handshake the receiver began and the intruder refused is
+    // reported once it has not completed for 5 s (rotamag/dds/security.cpp).
+    waitFor([&] { return occurrences(slurp(svc.logPath()), in.log_text) > occurrences(log_before, in.log_text); }, 10s);
     ASSERT_TRUE(health.waitFresh(service, 5s)) << svc.logTail();
     const uint64_t rejected = health.counter(service, "security_rejected_participants");
     std::printf("[security] %s -> %s: %lu coil commands + %lu setpoints written; %s received %lu, "
