@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <thread>
 #include <utility>
+#include <vector>
 
 #include <spdlog/spdlog.h>
 
@@ -151,6 +152,7 @@ void addSecurityFiles(fdds::DomainParticipantQos& qos, const std::string& identi
       {"dds.sec.access.builtin.Access-Permissions.governance", dir + "/governance.p7s"},
       {"dds.sec.access.builtin.Access-Permissions.permissions", id + "/permissions.p7s"},
   };
+  std::vector<std::pair<const char*, std::string>> add;  // all checked before any is added: an error changes nothing
   for (const auto& [property, path] : files) {
     if (findProperty(qos, property) != nullptr) continue;  // the profile names its own file
     if (!std::ifstream(path).good()) {
@@ -158,8 +160,9 @@ void addSecurityFiles(fdds::DomainParticipantQos& qos, const std::string& identi
                                "); enrol it: deploy/security/make_lab_ca.sh enrol <CA dir> " + identity +
                                " <role>, or set ROTAMAG_SECURITY_IDENTITY to an enrolled name");
     }
-    qos.properties().properties().emplace_back(property, "file://" + path);
+    add.emplace_back(property, "file://" + path);
   }
+  for (const auto& [property, uri] : add) qos.properties().properties().emplace_back(property, uri);
 }
 
 std::unique_ptr<fdds::DomainParticipantListener> makeSecurityListener(const std::string& service_name,
