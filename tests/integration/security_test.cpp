@@ -379,7 +379,8 @@ double cpuSeconds(pid_t pid) {
 // Open-loop hover, then the closed loop holds the localized position (plant with cameras, localization, coil drive,
 // field planner and this test's node, on the simulated clock); returns max |p - goal| [m] over 10 s and prints
 // each service's CPU seconds per model second over the hold (the cost of the profile).
-double hoverUnder(const std::string& profile, const std::string& lab, const std::string& name) {
+double hoverUnder(const std::string& profile, const std::string& lab, const std::string& name,
+                  const std::function<void()>& during_hold = {}) {
   setenv("ROTAMAG_DDS_PARTICIPANT_PROFILE", profile.c_str(), 1);
   if (lab.empty()) unsetenv("ROTAMAG_SECURITY_DIR"); else setenv("ROTAMAG_SECURITY_DIR", lab.c_str(), 1);
   unsetenv("ROTAMAG_SECURITY_IDENTITY");
@@ -393,7 +394,10 @@ double hoverUnder(const std::string& profile, const std::string& lab, const std:
   std::map<std::string, double> cpu0;
   for (const char* svc : services) cpu0[svc] = cpuSeconds(s.service(svc)->pid());
   const auto wall0 = std::chrono::steady_clock::now();
+  std::thread side;
+  if (during_hold) side = std::thread(during_hold);
   const auto hold = s.record(10.0);
+  if (side.joinable()) side.join();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   if (hold.size() < 500) throw std::runtime_error("too few ground-truth samples\n" + s.logs());
   const double model = hold.back().t - hold.front().t;
@@ -408,7 +412,11 @@ double hoverUnder(const std::string& profile, const std::string& lab, const std:
     const std::string log = slurp(s.service(svc)->logPath());
     const bool secure = log.find("DDS-Security identity") != std::string::npos;
     EXPECT_EQ(secure, !lab.empty()) << svc << (secure ? " ran secure" : " did not run secure");
-    EXPECT_EQ(log.find("REJECTED"), std::string::npos) << svc << " rejected a lab participant";
+    if (!during_hold) {
+      EXPECT_EQ(log.find("REJECTED"), std::string::npos) << svc << " rejected a lab participant";
+    } else if (std::string(svc) == "plant" || std::string(svc) == "drive") {
+      EXPECT_NE(log.find("REJECTED"), std::string::npos) << svc << ": no intruder rejected";
+    }
   }
   unsetenv("ROTAMAG_DDS_PARTICIPANT_PROFILE");
   unsetenv("ROTAMAG_SECURITY_DIR");
@@ -419,10 +427,22 @@ double hoverUnder(const std::string& profile, const std::string& lab, const std:
 
 // The closed loop holds a hover under the secure profile (every service and this test's node authenticated and
 // encrypted, 1.2 MB camera frames included), within the same +-50 um as tests/integration/closed_loop_test.cpp.
+// While the hover is recorded the three intruders of the tests above, one after the other, write 2 A coil commands
+// and 5 mT setpoints: the hover does not notice (the same bound; on the simulated clock the run is deterministic, so
+// the figure equals the one without intruders, docs/performance.md), and the plant and the drive log the rejections.
 TEST(Security, ClosedLoopHoverHoldsUnderTheSecureProfile) {
   const std::string scratch = scratchDir("security_closed_loop_" + std::to_string(rdds::domainFromEnvironment()));
   const Credentials creds = makeCredentials(scratch);
-  EXPECT_LT(hoverUnder(kSecure, creds.lab, "security_closed_loop"), 50e-6) << "hover not held";
+  auto intrude = [&] {
+    for (const Intruder& in : intruders(creds)) {
+      auto node = in.make();
+      const Attempt a = writeActuation(*node, 3.0, true, true, [] {});
+      std::printf("[security] during the hold: %s wrote %lu coil commands + %lu setpoints\n", in.what,
+                  static_cast<unsigned long>(a.commands_written), static_cast<unsigned long>(a.setpoints_written));
+    }
+  };
+  const double worst = hoverUnder(kSecure, creds.lab, "security_closed_loop", intrude);
+  EXPECT_LT(worst, 50e-6) << "hover not held";
 }
 
 // A bench, not a test: the same hover on the default profile, for the CPU comparison in docs/security.md
