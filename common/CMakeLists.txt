@@ -51,3 +51,18 @@ file(GLOB_RECURSE ROTAMAG_CAMERA_DDS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_S
 add_library(rotamag_camera_dds STATIC ${ROTAMAG_CAMERA_DDS_SOURCES})
 target_include_directories(rotamag_camera_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/camera_dds)
 target_link_libraries(rotamag_camera_dds PUBLIC rotamag_camera rotamag_dds)
+
+# Recording (issue 11, docs/recording.md): a small MCAP writer/reader and the project's IDL embedded as omgidl
+# schema text. No DDS (the recorder and replay in services/cli feed it).
+find_package(ZLIB REQUIRED)
+file(GLOB ROTAMAG_IDL_TEXTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/idl/*.idl)
+set(ROTAMAG_IDL_EMBED ${CMAKE_CURRENT_BINARY_DIR}/record_gen/idl_texts.cpp)
+add_custom_command(OUTPUT ${ROTAMAG_IDL_EMBED}
+  COMMAND ${CMAKE_COMMAND} -DIDL_DIR=${PROJECT_SOURCE_DIR}/idl -DOUT=${ROTAMAG_IDL_EMBED}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/record/embed_idl.cmake
+  DEPENDS ${ROTAMAG_IDL_TEXTS} ${CMAKE_CURRENT_SOURCE_DIR}/record/embed_idl.cmake
+  COMMENT "embedding idl/*.idl for recordings" VERBATIM)
+file(GLOB_RECURSE ROTAMAG_RECORD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/record/rotamag/*.cpp)
+add_library(rotamag_record STATIC ${ROTAMAG_RECORD_SOURCES} ${ROTAMAG_IDL_EMBED})
+target_include_directories(rotamag_record PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/record)
+target_link_libraries(rotamag_record PUBLIC ZLIB::ZLIB)

@@ -4,7 +4,7 @@ include(GoogleTest)
 # ctest entry (label "unit"), so ctest -j runs them in parallel.
 set(ROTAMAG_TEST_LIBS rotamag_core rotamag_config GTest::gtest_main GTest::gmock nlohmann_json::nlohmann_json)
 foreach(lib rotamag_dds rotamag_plant rotamag_drive_core rotamag_drive rotamag_motor_drive rotamag_planner rotamag_cli_lib rotamag_bench_lib rotamag_vision
-            rotamag_sensitivity)
+            rotamag_sensitivity rotamag_record)
   if(TARGET ${lib})
     list(APPEND ROTAMAG_TEST_LIBS ${lib})
   endif()
