@@ -45,7 +45,6 @@ std::string guidText(const rtps::GUID_t& guid) {
   return prefixText(guid.guidPrefix) + b;
 }
 
-namespace {
 // Fast DDS 2.9 builds a DynamicType from every complete TypeObject it discovers, for any participant with a
 // listener (PDP::check_and_notify_type_discovery), whether anyone wants it or not. For a sequence whose element
 // is a struct this process has never registered, TypeObjectFactory names the element "UNDEF", looks that name up,
@@ -63,7 +62,6 @@ void defuseUndefinedElementCrash() {
   // The unwanted DynamicType's build then logs errors about the kinds it cannot make sense of: not ours to show.
   eprosima::fastdds::dds::Log::SetCategoryFilter(std::regex("^(?!DYN_TYPES$).*"));
 }
-}  // namespace
 
 Introspection::Introspection() {
   defuseUndefinedElementCrash();

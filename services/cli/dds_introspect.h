@@ -96,6 +96,10 @@ class Introspection : public eprosima::fastdds::dds::DomainParticipantListener {
   rotamag::dds::TypeLibrary library_;
 };
 
+// Before any participant that must not register rotamag's TypeObjects (this monitor, `rotamag replay`): keeps
+// Fast DDS 2.9 from crashing on remote types with sequences of structs (eProsima/Fast-DDS #3296; the .cpp says how).
+void defuseUndefinedElementCrash();
+
 std::string guidText(const eprosima::fastrtps::rtps::GUID_t& guid);
 std::string prefixText(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix);
 

@@ -1,0 +1,209 @@
+// rotamag replay (replay_command.h).
+#include "replay_command.h"
+
+#include <chrono>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <set>
+#include <thread>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "dds_introspect.h"
+#include "raw_sample_type.h"
+#include "record_types.h"
+#include "replay_rules.h"
+#include "rotamag/dds/node.h"
+#include "rotamag/dds/topic_timing.h"
+#include "rotamag/record/mcap_reader.h"
+
+namespace rotamag::cli {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+namespace {
+
+eprosima::fastrtps::Duration_t durationOf(std::chrono::nanoseconds d) {
+  return eprosima::fastrtps::Duration_t(static_cast<int32_t>(d.count() / 1'000'000'000),
+                          static_cast<uint32_t>(d.count() % 1'000'000'000));
+}
+
+struct ReplayChannel {
+  std::string topic;
+  RecordedType type;
+  size_t max_size = 0;
+  uint64_t count = 0;
+  fdds::Topic* dds_topic = nullptr;
+  fdds::DataWriter* writer = nullptr;
+};
+
+// One participant on the replay domain with the project's profile; deletes everything it made.
+class ReplayParticipant {
+ public:
+  explicit ReplayParticipant(int domain) {
+    defuseUndefinedElementCrash();  // the services' readers announce TypeObjects with sequences of structs
+    const std::string file = rotamag::dds::profilesFile();
+    auto* factory = fdds::DomainParticipantFactory::get_instance();
+    if (factory->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("DDS profiles file '" + file + "' failed to load (set ROTAMAG_DDS_PROFILES)");
+    }
+    fdds::DomainParticipantQos qos;
+    const std::string profile = rotamag::dds::participantProfile();
+    if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("DDS participant profile '" + profile + "' not found in '" + file + "'");
+    }
+    qos.name("rotamag-replay");
+    participant_ = factory->create_participant(domain, qos);
+    if (participant_ == nullptr) throw std::runtime_error("cannot join DDS domain " + std::to_string(domain));
+    publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    if (publisher_ == nullptr) throw std::runtime_error("cannot create a publisher");
+  }
+  ~ReplayParticipant() {
+    participant_->delete_contained_entities();
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+
+  void open(ReplayChannel& c) {
+    fdds::TypeSupport ts(new RawSampleType(c.type.type_name, static_cast<uint32_t>(c.max_size + 64)));
+    if (ts.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("cannot register type '" + c.type.type_name + "' for '" + c.topic + "'");
+    }
+    c.dds_topic = participant_->create_topic(c.topic, c.type.type_name, fdds::TOPIC_QOS_DEFAULT);
+    if (c.dds_topic == nullptr) throw std::runtime_error("cannot create topic '" + c.topic + "'");
+    const std::string role = replayRole(c.topic, c.type.reliable, c.type.transient_local);
+    fdds::DataWriterQos qos;
+    if (publisher_->get_datawriter_qos_from_profile("rotamag." + role + ".writer", qos) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("DataWriter profile 'rotamag." + role + ".writer' missing from " + rotamag::dds::profilesFile());
+    }
+    // What every rotamag writer of this topic offers (rotamag/dds/topic_timing.h: readers that request a deadline
+    // or a liveliness lease match only writers that offer it).
+    const rotamag::dds::TopicTiming timing = rotamag::dds::topicTiming(c.topic);
+    if (timing.deadline.count() > 0) qos.deadline().period = durationOf(timing.deadline);
+    if (timing.liveliness_lease.count() > 0) {
+      qos.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+      qos.liveliness().lease_duration = durationOf(timing.liveliness_lease);
+    }
+    qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+    qos.data_sharing().off();
+    c.writer = publisher_->create_datawriter(c.dds_topic, qos, nullptr, fdds::StatusMask::none());
+    if (c.writer == nullptr) throw std::runtime_error("cannot create a DataWriter on '" + c.topic + "' (role " + role + ")");
+  }
+
+ private:
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+};
+
+}  // namespace
+
+int runReplay(const ReplayOptions& o) {
+  rotamag::dds::shutdown::install();
+  if (!(o.rate > 0)) {
+    std::cerr << "rotamag replay: --rate must be > 0" << std::endl;
+    return 2;
+  }
+  std::map<uint16_t, ReplayChannel> channels;
+  std::set<std::string> skipped;
+  int domain = 0;
+  try {
+    domain = replayDomain(o.domain, rotamag::dds::domainFromEnvironment());
+    // Pass 1: the channels and their largest sample (the writers' payload bound).
+    rotamag::record::McapReader scan(o.file);
+    rotamag::record::McapMessage m;
+    std::map<uint16_t, std::pair<size_t, uint64_t>> sizes;
+    while (scan.next(m)) {
+      auto& s = sizes[m.channel_id];
+      s.first = std::max(s.first, m.data.size());
+      ++s.second;
+    }
+    std::set<std::string> recorded;
+    for (const auto& [id, c] : scan.channels()) recorded.insert(c.topic);
+    const std::set<std::string> named(o.topics.begin(), o.topics.end());
+    for (const auto& t : named) {
+      if (!recorded.count(t)) throw std::invalid_argument("topic '" + t + "' is not in '" + o.file + "'");
+      if (isActuationTopic(t) && !o.include_actuation) {
+        throw std::invalid_argument("'" + t + "' is an actuation topic: replaying it needs --include-actuation");
+      }
+    }
+    for (const auto& [id, c] : scan.channels()) {
+      const bool chosen = named.empty() ? !isClockTopic(c.topic) && (o.include_actuation || !isActuationTopic(c.topic))
+                                        : named.count(c.topic) > 0;
+      if (!chosen || sizes.count(id) == 0) {
+        if (!chosen) skipped.insert(c.topic);
+        continue;
+      }
+      ReplayChannel rc;
+      rc.topic = c.topic;
+      rc.type = recordedTypeFrom(c.metadata);
+      rc.max_size = sizes[id].first;
+      channels[id] = std::move(rc);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "rotamag replay: " << e.what() << std::endl;
+    return 2;
+  }
+  if (channels.empty()) {
+    std::cerr << "rotamag replay: nothing to replay in '" << o.file << "'" << std::endl;
+    return 2;
+  }
+
+  std::unique_ptr<ReplayParticipant> dds;
+  try {
+    dds = std::make_unique<ReplayParticipant>(domain);
+    for (auto& [id, c] : channels) dds->open(c);
+  } catch (const std::exception& e) {
+    std::cerr << "rotamag replay: " << e.what() << std::endl;
+    return 1;
+  }
+  std::cerr << "rotamag replay: " << o.file << " -> domain " << domain << ", " << channels.size() << " topics at rate "
+            << o.rate << "x" << (skipped.empty() ? "" : "; not replayed:");
+  for (const auto& s : skipped) std::cerr << " " << s;
+  std::cerr << std::endl;
+  // Let the services' readers match (discovery announces every 1 s in the project's profiles).
+  rotamag::dds::shutdown::waitFor(std::chrono::milliseconds(static_cast<int64_t>(o.match_wait_s * 1000)));
+
+  // Pass 2: publish at the recorded pace.
+  rotamag::record::McapReader reader(o.file);
+  rotamag::record::McapMessage m;
+  bool started = false;
+  uint64_t t0 = 0;
+  std::chrono::steady_clock::time_point w0;
+  uint64_t sent = 0, refused = 0;
+  RawSample sample;
+  while (!rotamag::dds::shutdown::requested() && reader.next(m)) {
+    auto it = channels.find(m.channel_id);
+    if (it == channels.end()) continue;
+    if (!started) {
+      started = true;
+      t0 = m.log_time;
+      w0 = std::chrono::steady_clock::now();
+    }
+    const auto due = w0 + std::chrono::nanoseconds(static_cast<int64_t>(static_cast<double>(m.log_time - t0) / o.rate));
+    const auto now = std::chrono::steady_clock::now();
+    if (due > now && rotamag::dds::shutdown::waitFor(due - now)) break;
+    sample.bytes = std::move(m.data);
+    const eprosima::fastrtps::Time_t stamp(static_cast<int32_t>(m.publish_time / 1'000'000'000ull),
+                                           static_cast<uint32_t>(m.publish_time % 1'000'000'000ull));
+    if (it->second.writer->write_w_timestamp(&sample, fdds::HANDLE_NIL, stamp) == ReturnCode_t::RETCODE_OK) {
+      ++it->second.count;
+      ++sent;
+    } else {
+      ++refused;
+    }
+  }
+  rotamag::dds::shutdown::waitFor(std::chrono::milliseconds(static_cast<int64_t>(o.linger_s * 1000)));
+  for (const auto& [id, c] : channels) std::cout << "replayed " << c.topic << ": " << c.count << " messages" << std::endl;
+  std::cout << "replayed " << sent << " messages on " << channels.size() << " topics to domain " << domain
+            << (refused ? ", " + std::to_string(refused) + " refused by DDS" : std::string()) << std::endl;
+  return refused ? 1 : 0;
+}
+
+}  // namespace rotamag::cli

@@ -1,0 +1,26 @@
+#pragma once
+// `rotamag replay FILE`: a recording published again at its original pace (log times, scaled by --rate), each
+// sample's bytes and source time stamp as recorded, on its own domain (replay_rules.h), with the project's QoS
+// roles, so the localization or the planner runs against yesterday's experiment. Types are announced by name
+// (rotamag's services match by type name, docs/dds.md "Type lookup"). docs/recording.md "Replay".
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace rotamag::cli {
+
+struct ReplayOptions {
+  std::string file;
+  double rate = 1.0;                 // 2 = twice as fast
+  std::vector<std::string> topics;   // empty: every recorded topic (less actuation and clock topics)
+  bool include_actuation = false;
+  std::optional<int> domain;
+  double match_wait_s = 2.0;         // before the first sample: time for the services' readers to match
+  double linger_s = 1.0;             // after the last: reliable delivery, transient-local state for late joiners
+};
+
+// 0: replayed; 2: bad options or file (an actuation topic named without --include-actuation, a topic not in the
+// recording); 1: DDS refused an entity.
+int runReplay(const ReplayOptions& options);
+
+}  // namespace rotamag::cli
