@@ -10,16 +10,19 @@ PACKAGES=(
   libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcomedi-dev
-  python3 iproute2 procps
+  python3 iproute2 procps zlib1g-dev
 )
-# Test-only tools (deploy/test.sh): docker-compose validates the bench's compose files (no engine needed).
+# Test-only tools (deploy/test.sh): docker-compose validates the bench's compose files (no engine needed); nodejs
+# runs the independent MCAP reader (tests/mcap_reader, its npm packages installed by a ctest fixture).
 # deploy/Dockerfile passes --no-test-tools: the image builds and runs rotamag, it runs no tests.
-TEST_TOOLS=(docker-compose)
+TEST_TOOLS=(docker-compose nodejs)
 case "${1:-}" in
   "") PACKAGES+=("${TEST_TOOLS[@]}") ;;
   --no-test-tools) ;;
   *) echo "usage: $0 [--no-test-tools]" >&2; exit 2 ;;
 esac
+# npm: Debian's package, unless the nodejs installed already brings its own.
+if [ -z "${1:-}" ] && ! command -v npm >/dev/null 2>&1; then PACKAGES+=(npm); fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

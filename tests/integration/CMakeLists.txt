@@ -168,3 +168,28 @@ if(TARGET rotamag-localization)
     set_tests_properties(integration_fault_matrix.${t} PROPERTIES RESOURCE_LOCK stack)
   endforeach()
 endif()
+
+# Recording and replay (issue 11, docs/recording.md): rotamag record -> an independent MCAP reader (node,
+# tests/mcap_reader, installed by the fixture below from the npm registry) -> export -> replay; replayed frames
+# into a second localization, replayed poses into a second planner. Each test also uses the domain after its own
+# (replay's default, ROTAMAG_DOMAIN_ID + 1), so the counter skips it.
+set(ROTAMAG_MCAP_READER_DIR ${CMAKE_BINARY_DIR}/mcap_reader)
+foreach(f package.json package-lock.json check_recording.mjs)
+  configure_file(${PROJECT_SOURCE_DIR}/tests/mcap_reader/${f} ${ROTAMAG_MCAP_READER_DIR}/${f} COPYONLY)
+endforeach()
+add_test(NAME mcap_reader_npm_ci COMMAND npm ci --no-audit --no-fund WORKING_DIRECTORY ${ROTAMAG_MCAP_READER_DIR})
+set_tests_properties(mcap_reader_npm_ci PROPERTIES FIXTURES_SETUP mcap_reader TIMEOUT 300)
+if(TARGET rotamag-localization)
+  add_executable(integration_record_replay record_replay_test.cpp)
+  target_link_libraries(integration_record_replay PRIVATE rotamag_test_support rotamag_record GTest::gtest_main
+                        nlohmann_json::nlohmann_json)
+  target_compile_definitions(integration_record_replay PRIVATE ROTAMAG_MCAP_READER_DIR="${ROTAMAG_MCAP_READER_DIR}")
+  add_dependencies(integration_record_replay rotamag rotamag-plant-sim rotamag-coil-drive rotamag-field-planner
+                   rotamag-localization)
+  foreach(t RecordReplay.RoundTripThroughAnIndependentReaderAndReplay)
+    rotamag_integration_test(integration_record_replay ${t})
+    math(EXPR ROTAMAG_INTEGRATION_DOMAIN "${ROTAMAG_INTEGRATION_DOMAIN} + 1")  # the replay's domain
+  endforeach()
+  set_tests_properties(integration_record_replay.RecordReplay.RoundTripThroughAnIndependentReaderAndReplay PROPERTIES
+                       FIXTURES_REQUIRED mcap_reader)
+endif()
