@@ -314,4 +314,81 @@ TEST(RecordReplay, RoundTripThroughAnIndependentReaderAndReplay) {
   EXPECT_EQ(got_setpoints, 2);
 }
 
+// Starts `rotamag record` for `topics` on the test's domain and waits (bounded) until it records each.
+std::unique_ptr<ServiceProcess> startRecorder(const std::string& file, const std::vector<std::string>& topics,
+                                              const std::string& log) {
+  std::vector<std::string> argv{binDir() + "/rotamag", "record", "-o", file, "--topics"};
+  argv.insert(argv.end(), topics.begin(), topics.end());
+  auto p = std::make_unique<ServiceProcess>("record", argv, ddsEnvironment(), log);
+  for (const auto& t : topics)
+    if (!waitForLog(log, "recording '" + t + "'", 60s)) throw std::runtime_error("recorder did not take up " + t + ":\n" + slurp(log));
+  return p;
+}
+
+// A service of the bench started again on the replay domain, paced on the wall clock.
+std::unique_ptr<ServiceProcess> serviceOnDomain(const std::string& exe, const std::string& config, int domain,
+                                                const std::string& log) {
+  auto env = ddsEnvironment();
+  env["ROTAMAG_DOMAIN_ID"] = std::to_string(domain);
+  env["ROTAMAG_CLOCK"] = "wall";
+  return std::make_unique<ServiceProcess>(exe, std::vector<std::string>{binDir() + "/" + exe, "--config", config}, env, log);
+}
+
+// Frames recorded from the simulated bench (lock-step: the localization saw every frame set, and so did the
+// recorder, which took up the topics before model time started) replayed at half speed into a second
+// localization on the replay domain: its poses equal the recorded ones frame by frame. The pipeline (blob
+// detection, triangulation, Kalman tracker on frame time stamps) is deterministic given the same frames in the
+// same order, so the bound is 1 um and the difference is expected to be exactly 0.
+TEST(RecordReplay, ReplayedFramesReproduceTheLocalizedPoses) {
+  rotamag::testing::StackOptions o;
+  o.name = "RecordReplay.Localization";
+  o.start_planner = false;
+  o.start_localization = true;
+  rotamag::testing::BenchStack s(o);
+  const std::string file = s.scratch() + "/frames.mcap";
+  const std::string frame_topic = rotamag::dds::topic::kCameraFrame, pose_topic = rotamag::dds::topic::kDevicePose;
+  auto recorder = startRecorder(file, {frame_topic, rotamag::dds::topic::kCameraCalibration, pose_topic},
+                                s.scratch() + "/record.log");
+  s.waitReady(60);
+  s.advance(3.0);
+  ASSERT_EQ(recorder->stop(10.0), 0) << slurp(s.scratch() + "/record.log");
+  recorder.reset();
+  const auto poses = recorded<msg::DevicePosePubSubType>(file, pose_topic);
+  const size_t frames = recorded<msg::CameraFramePubSubType>(file, frame_topic).size();
+  ASSERT_GE(poses.size(), 60u) << slurp(s.scratch() + "/record.log");  // 3 s at the rig's 30 frame sets/s
+  ASSERT_GE(frames, 2 * poses.size());
+
+  const int replay_domain = domainId() + 1;
+  auto loc = serviceOnDomain("rotamag-localization", s.scratch() + "/localization.yaml", replay_domain,
+                             s.scratch() + "/localization2.log");
+  auto sub = nodeOnDomain(replay_domain, "replay-test-subscriber");
+  std::mutex m;
+  std::map<int64_t, msg::DevicePose> replayed;  // by frame stamp
+  auto reader = sub->makeReader<msg::DevicePosePubSubType>(pose_topic, "stream", [&](const msg::DevicePose& p, const auto&) {
+    std::lock_guard<std::mutex> l(m);
+    replayed[p.frame_stamp_ns()] = p;
+  });
+  ASSERT_TRUE(reader->waitForMatch(30s)) << loc->logTail();
+  const std::string log = s.scratch() + "/replay.log";
+  ASSERT_EQ(runRotamag({"replay", file, "--domain", std::to_string(replay_domain), "--rate", "0.5", "--topics", frame_topic,
+                        rotamag::dds::topic::kCameraCalibration, "--match-wait", "3"}, log, {}, 600), 0) << slurp(log);
+  std::this_thread::sleep_for(500ms);
+  std::lock_guard<std::mutex> l(m);
+  size_t matched = 0;
+  double worst = 0;
+  for (const auto& p : poses) {
+    auto it = replayed.find(p.frame_stamp_ns());
+    if (it == replayed.end()) continue;
+    ++matched;
+    const double d = std::hypot(p.position().x() - it->second.position().x(), p.position().y() - it->second.position().y(),
+                                p.position().z() - it->second.position().z());
+    worst = std::max(worst, d);
+    EXPECT_EQ(p.device_id(), it->second.device_id());
+  }
+  std::cout << "replayed localization: " << matched << " of " << poses.size() << " recorded poses reproduced, worst "
+            << worst * 1e6 << " um" << std::endl;
+  EXPECT_GE(matched, poses.size() * 95 / 100) << "replayed " << replayed.size() << "\n" << loc->logTail();
+  EXPECT_LE(worst, 1e-6);
+}
+
 }  // namespace
