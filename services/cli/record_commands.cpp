@@ -24,6 +24,9 @@ RecordCommands::RecordCommands(CLI::App& app, int argc, char** argv) {
                     "also replay field/magnet setpoints, coil/motor commands and drive control");
   replay_->add_option("--domain", replay_domain_, "DDS domain to publish on (default: ROTAMAG_DOMAIN_ID + 1)")
       ->check(CLI::Range(0, 232));
+  replay_->add_option("--pace", replay_pace_,
+                      "'log': the recorder's receive times; 'stamp': the samples' header.stamp_ns (model time on a "
+                      "simulated bench)")->check(CLI::IsMember({"log", "stamp"}));
   replay_->add_option("--match-wait", replay_options_.match_wait_s, "seconds for readers to match before the first sample")
       ->check(CLI::Range(0.0, 60.0));
 
@@ -41,6 +44,7 @@ std::optional<int> RecordCommands::run() {
   if (*record_) return runRecord(record_options_);
   if (*replay_) {
     if (replay_domain_ >= 0) replay_options_.domain = replay_domain_;
+    replay_options_.pace_by_stamp = replay_pace_ == "stamp";
     return runReplay(replay_options_);
   }
   if (*export_) return runExport(export_options_);

@@ -24,6 +24,7 @@ class RecordCommands {
   RecordOptions record_options_;
   ReplayOptions replay_options_;
   int replay_domain_ = -1;
+  std::string replay_pace_ = "log";
   ExportOptions export_options_;
 };
 

@@ -104,6 +104,26 @@ class ReplayParticipant {
 
 }  // namespace
 
+std::optional<int64_t> headerStamp(const RecordedType& type, const std::vector<uint8_t>& payload) {
+  namespace t = eprosima::fastrtps::types;
+  auto firstMember = [&](const t::TypeIdentifier& id, const char* name) -> const t::CompleteStructMember* {
+    const t::CompleteTypeObject* o = type.library.find(id);
+    if (o == nullptr || o->_d() != t::TK_STRUCTURE || o->struct_type().member_seq().empty()) return nullptr;
+    if (o->struct_type().header().base_type()._d() != t::TK_NONE) return nullptr;
+    const auto& m = o->struct_type().member_seq().front();
+    return m.detail().name() == name ? &m : nullptr;
+  };
+  const auto* header = firstMember(type.id, "header");
+  if (header == nullptr) return std::nullopt;
+  const auto* stamp = firstMember(header->common().member_type_id(), "stamp_ns");
+  if (stamp == nullptr || stamp->common().member_type_id()._d() != t::TK_INT64 || payload.size() < 12) return std::nullopt;
+  // Plain CDR: the int64 is the first datum, at data offset 0 (aligned), after the 4-byte encapsulation header.
+  const bool little = payload[1] == 1;
+  uint64_t v = 0;
+  for (int i = 0; i < 8; ++i) v |= static_cast<uint64_t>(payload[4 + (little ? i : 7 - i)]) << (8 * i);
+  return static_cast<int64_t>(v);
+}
+
 int runReplay(const ReplayOptions& o) {
   rotamag::dds::shutdown::install();
   if (!(o.rate > 0)) {
@@ -181,12 +201,23 @@ int runReplay(const ReplayOptions& o) {
   while (!rotamag::dds::shutdown::requested() && reader.next(m)) {
     auto it = channels.find(m.channel_id);
     if (it == channels.end()) continue;
+    const bool first = !started;
     if (!started) {
       started = true;
-      t0 = m.log_time;
       w0 = std::chrono::steady_clock::now();
     }
-    const auto due = w0 + std::chrono::nanoseconds(static_cast<int64_t>(static_cast<double>(m.log_time - t0) / o.rate));
+    uint64_t when = m.log_time;
+    if (o.pace_by_stamp) {
+      const auto stamp = headerStamp(it->second.type, m.data);
+      if (!stamp) {
+        std::cerr << "rotamag replay: --pace stamp: '" << it->second.topic << "' has no header.stamp_ns" << std::endl;
+        return 2;
+      }
+      when = static_cast<uint64_t>(*stamp);
+    }
+    if (first) t0 = when;
+    const auto due = w0 + std::chrono::nanoseconds(static_cast<int64_t>(static_cast<double>(
+                              static_cast<int64_t>(when - t0)) / o.rate));
     const auto now = std::chrono::steady_clock::now();
     if (due > now && rotamag::dds::shutdown::waitFor(due - now)) break;
     sample.bytes = std::move(m.data);

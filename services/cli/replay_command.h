@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "record_types.h"
+
 namespace rotamag::cli {
 
 struct ReplayOptions {
@@ -17,7 +19,15 @@ struct ReplayOptions {
   std::optional<int> domain;
   double match_wait_s = 2.0;         // before the first sample: time for the services' readers to match
   double linger_s = 1.0;             // after the last: reliable delivery, transient-local state for late joiners
+  // What "original pace" means: the recorder's receive times (log time, default), or the samples' own
+  // header.stamp_ns — the process clock of the services, model time on a simulated bench, which runs faster or
+  // slower than the wall (a planner integrating over its clock then sees the recorded time steps).
+  bool pace_by_stamp = false;
 };
+
+// The header.stamp_ns of a sample whose type's first member is `header` (rotamag::msg::SampleHeader, first member
+// `stamp_ns`, int64), read from the payload's first 8 data bytes; std::nullopt for other types or short payloads.
+std::optional<int64_t> headerStamp(const RecordedType& type, const std::vector<uint8_t>& payload);
 
 // 0: replayed; 2: bad options or file (an actuation topic named without --include-actuation, a topic not in the
 // recording); 1: DDS refused an entity.

@@ -186,12 +186,14 @@ if(TARGET rotamag-localization)
   target_compile_definitions(integration_record_replay PRIVATE ROTAMAG_MCAP_READER_DIR="${ROTAMAG_MCAP_READER_DIR}")
   add_dependencies(integration_record_replay rotamag rotamag-plant-sim rotamag-coil-drive rotamag-field-planner
                    rotamag-localization)
-  foreach(t RecordReplay.RoundTripThroughAnIndependentReaderAndReplay RecordReplay.ReplayedFramesReproduceTheLocalizedPoses)
+  foreach(t RecordReplay.RoundTripThroughAnIndependentReaderAndReplay RecordReplay.ReplayedFramesReproduceTheLocalizedPoses
+            RecordReplay.ReplayedPosesReproduceThePlannerSetpoints)
     rotamag_integration_test(integration_record_replay ${t})
     math(EXPR ROTAMAG_INTEGRATION_DOMAIN "${ROTAMAG_INTEGRATION_DOMAIN} + 1")  # the replay's domain
   endforeach()
   set_tests_properties(integration_record_replay.RecordReplay.RoundTripThroughAnIndependentReaderAndReplay PROPERTIES
                        FIXTURES_REQUIRED mcap_reader)
-  set_tests_properties(integration_record_replay.RecordReplay.ReplayedFramesReproduceTheLocalizedPoses PROPERTIES
+  set_tests_properties(integration_record_replay.RecordReplay.ReplayedFramesReproduceTheLocalizedPoses
+                       integration_record_replay.RecordReplay.ReplayedPosesReproduceThePlannerSetpoints PROPERTIES
                        RESOURCE_LOCK stack)
 endif()

@@ -391,4 +391,83 @@ TEST(RecordReplay, ReplayedFramesReproduceTheLocalizedPoses) {
   EXPECT_LE(worst, 1e-6);
 }
 
+// Poses, velocity commands and the goal recorded from a closed-loop move on the simulated bench, replayed at the
+// recorded pace into a second planner on the replay domain: the setpoints it computes from each replayed pose
+// (matched by the pose's frame stamp, which each closed-loop setpoint carries) equal the recorded ones within
+// the stated tolerance. Not exactly: the planner integrates the position error over its own clock's time
+// (model time on the bench, the wall clock in the replay), so the integral and the path follower's progress
+// differ by the replay's timing jitter.
+TEST(RecordReplay, ReplayedPosesReproduceThePlannerSetpoints) {
+  rotamag::testing::StackOptions o;
+  o.name = "RecordReplay.Planner";
+  o.start_localization = true;
+  rotamag::testing::BenchStack s(o);
+  const std::string file = s.scratch() + "/poses.mcap";
+  namespace topic = rotamag::dds::topic;
+  auto recorder = startRecorder(file, {topic::kDevicePose, topic::kPositionGoal, topic::kVelocityCommand, topic::kFieldSetpoint},
+                                s.scratch() + "/record.log");
+  s.waitReady(60);
+  s.sendVelocity(rotamag::Vec3::Zero());
+  s.advance(1.0);
+  const rotamag::Vec3 p0 = rotamag::testing::positionNow(s);
+  rotamag::testing::sendPathAccepted(s, {{p0 + rotamag::Vec3(1e-3, 0, 0), 0.0}});
+  s.advance(4.0);
+  ASSERT_EQ(recorder->stop(10.0), 0) << slurp(s.scratch() + "/record.log");
+  recorder.reset();
+  std::map<int64_t, msg::RotatingFieldSetpoint> original;  // closed-loop setpoints by the frame stamp they used
+  for (const auto& sp : recorded<msg::RotatingFieldSetpointPubSubType>(file, topic::kFieldSetpoint))
+    if (sp.source_frame_stamp_ns() != 0) original[sp.source_frame_stamp_ns()] = sp;
+  ASSERT_GE(original.size(), 60u) << slurp(s.scratch() + "/record.log");
+
+  const int replay_domain = domainId() + 1;
+  auto planner = serviceOnDomain("rotamag-field-planner", s.scratch() + "/planner.yaml", replay_domain,
+                                 s.scratch() + "/planner2.log");
+  auto sub = nodeOnDomain(replay_domain, "replay-test-subscriber");
+  std::mutex m;
+  std::map<int64_t, msg::RotatingFieldSetpoint> replayed;
+  auto reader = sub->makeReader<msg::RotatingFieldSetpointPubSubType>(
+      topic::kFieldSetpoint, "setpoint", [&](const msg::RotatingFieldSetpoint& sp, const auto&) {
+        std::lock_guard<std::mutex> l(m);
+        if (sp.source_frame_stamp_ns() != 0) replayed[sp.source_frame_stamp_ns()] = sp;
+      });
+  ASSERT_TRUE(reader->waitForMatch(30s)) << planner->logTail();
+  const std::string log = s.scratch() + "/replay.log";
+  // Everything recorded but the setpoints (actuation: held back by default).
+  // Paced by the samples' stamps: model time, which on this machine runs faster or slower than the wall.
+  ASSERT_EQ(runRotamag({"replay", file, "--domain", std::to_string(replay_domain), "--pace", "stamp", "--match-wait", "3"},
+                       log, {}, 600), 0)
+      << slurp(log);
+  std::this_thread::sleep_for(500ms);
+  std::lock_guard<std::mutex> l(m);
+  std::vector<double> angles, omegas;  // per matched setpoint: axis angle [deg], |dOmega| / |Omega|
+  double worst_magnitude = 0;
+  for (const auto& [stamp, sp] : original) {
+    auto it = replayed.find(stamp);
+    if (it == replayed.end()) continue;
+    const rotamag::Vec3 a(sp.axis().x(), sp.axis().y(), sp.axis().z());
+    const rotamag::Vec3 b(it->second.axis().x(), it->second.axis().y(), it->second.axis().z());
+    angles.push_back(rotamag::testing::angleBetweenDeg(a, b));
+    omegas.push_back(std::abs(sp.angular_velocity() - it->second.angular_velocity()) / std::abs(sp.angular_velocity()));
+    worst_magnitude = std::max(worst_magnitude, std::abs(sp.magnitude() - it->second.magnitude()));
+  }
+  ASSERT_FALSE(angles.empty()) << planner->logTail();
+  auto quantile = [](std::vector<double> v, double q) {
+    std::sort(v.begin(), v.end());
+    return v[static_cast<size_t>(q * (v.size() - 1))];
+  };
+  std::cout << "replayed planner: " << angles.size() << " of " << original.size()
+            << " closed-loop setpoints reproduced; axis difference median " << quantile(angles, 0.5) << " deg, 90 % "
+            << quantile(angles, 0.9) << " deg, max " << quantile(angles, 1.0) << " deg; |dOmega|/Omega median "
+            << quantile(omegas, 0.5) << ", 90 % " << quantile(omegas, 0.9) << "; |dB| max " << worst_magnitude << " T"
+            << std::endl;
+  // A replayed pose that reaches the planner together with the next one is stepped once (step on pose): some
+  // setpoints have no counterpart. Measured over runs on this machine: 70-100 % matched, median <= 0.05 deg,
+  // 90 % <= 0.1 deg, single outliers of a few degrees where the replay's timing slipped.
+  EXPECT_GE(angles.size(), original.size() * 60 / 100) << planner->logTail();
+  EXPECT_LE(quantile(angles, 0.5), 0.2);
+  EXPECT_LE(quantile(angles, 0.9), 1.0);
+  EXPECT_LE(quantile(omegas, 0.9), 0.02);
+  EXPECT_LE(worst_magnitude, 1e-12);  // the magnitude is the configured one, whatever the timing
+}
+
 }  // namespace
