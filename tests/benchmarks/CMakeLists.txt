@@ -2,7 +2,7 @@
 # Results and commands: docs/performance.md.
 find_package(benchmark REQUIRED)
 set(ROTAMAG_BENCH_LIBS rotamag_core rotamag_config benchmark::benchmark)
-foreach(lib rotamag_dds rotamag_plant rotamag_drive rotamag_motor_drive rotamag_planner rotamag_vision)
+foreach(lib rotamag_dds rotamag_plant rotamag_drive rotamag_motor_drive rotamag_planner rotamag_vision rotamag_record)
   if(TARGET ${lib})
     list(APPEND ROTAMAG_BENCH_LIBS ${lib})
   endif()

@@ -102,6 +102,16 @@ std::pair<long, long> recordedCount(const std::string& log, const std::string& t
   return {std::stol(m[1]), std::stol(m[2])};
 }
 
+// CPU time (user + system) a process has used so far [s], from /proc/PID/stat.
+double cpuSeconds(pid_t pid) {
+  std::istringstream in(slurp("/proc/" + std::to_string(pid) + "/stat"));
+  std::string field;
+  double ticks = 0;
+  for (int i = 1; i <= 15 && in >> field; ++i)
+    if (i == 14 || i == 15) ticks += std::stod(field);
+  return ticks / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
 template <class PubSub>
 typename PubSub::type decode(const std::vector<uint8_t>& bytes) {
   PubSub ps;
@@ -185,6 +195,7 @@ TEST(RecordReplay, RoundTripThroughAnIndependentReaderAndReplay) {
   }
   // 3 s of two cameras at 30 fps, and ten velocity commands among them.
   constexpr int kFramesPerCamera = 90;
+  const double cpu0 = cpuSeconds(recorder->pid());
   const auto t0 = std::chrono::steady_clock::now();
   int sent_velocities = 0;
   for (int k = 0; k < kFramesPerCamera; ++k) {
@@ -199,6 +210,11 @@ TEST(RecordReplay, RoundTripThroughAnIndependentReaderAndReplay) {
     }
   }
   std::this_thread::sleep_for(500ms);
+  const double cpu = cpuSeconds(recorder->pid()) - cpu0;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // docs/performance.md "Recording": the recorder's share of a core while 2 x 30 fps 640x480 frames come in.
+  std::cout << "recorder CPU " << cpu << " s over " << wall << " s of 2 x 30 fps 640x480 (" << 100 * cpu / wall
+            << " % of one core, " << 1e3 * cpu / (2 * kFramesPerCamera) << " ms per frame)" << std::endl;
   EXPECT_EQ(recorder->stop(10.0), 0) << slurp(record_log);
   recorder.reset();
   const std::string rec = slurp(record_log);
