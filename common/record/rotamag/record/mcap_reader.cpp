@@ -172,7 +172,6 @@ void McapReader::readSummaryAndFooter() {
   const uint64_t summary_start_here = offset_;
   uint32_t summary_crc = 0;
   while (true) {
-    const uint64_t record_start = offset_;
     uint8_t op = 0;
     Bytes content;
     if (!readRecord(op, content)) throw McapFormatError(where() + ": no Footer");
@@ -193,7 +192,6 @@ void McapReader::readSummaryAndFooter() {
         summary_crc = crc32Update(summary_crc, content.data(), 16);
         if (summary_crc != crc) throw McapFormatError(where() + ": summary CRC mismatch");
       }
-      (void)record_start;
       break;
     }
     uint8_t prefix[mcap::kRecordPrefix];
