@@ -191,8 +191,9 @@ if(TARGET rotamag-localization)
     rotamag_integration_test(integration_record_replay ${t})
     math(EXPR ROTAMAG_INTEGRATION_DOMAIN "${ROTAMAG_INTEGRATION_DOMAIN} + 1")  # the replay's domain
   endforeach()
+  # Its frames are best-effort and every one is expected, its replay pace is judged: not beside a CPU-bound stack.
   set_tests_properties(integration_record_replay.RecordReplay.RoundTripThroughAnIndependentReaderAndReplay PROPERTIES
-                       FIXTURES_REQUIRED mcap_reader)
+                       FIXTURES_REQUIRED mcap_reader RESOURCE_LOCK stack)
   set_tests_properties(integration_record_replay.RecordReplay.ReplayedFramesReproduceTheLocalizedPoses
                        integration_record_replay.RecordReplay.ReplayedPosesReproduceThePlannerSetpoints PROPERTIES
                        RESOURCE_LOCK stack)
