@@ -477,9 +477,9 @@ TEST(RecordReplay, ReplayedPosesReproduceThePlannerSetpoints) {
             << quantile(omegas, 0.5) << ", 90 % " << quantile(omegas, 0.9) << "; |dB| max " << worst_magnitude << " T"
             << std::endl;
   // A replayed pose that reaches the planner together with the next one is stepped once (step on pose): some
-  // setpoints may have no counterpart. Measured on this machine: alone, 121 of 121 matched, axis difference median
-  // 0.02 deg, 90 % 0.03 deg, |dOmega|/Omega 90 % 0.03 %; beside other tests (ctest -j2) median 1.2 deg, 90 % 1.6 deg,
-  // 1.2 %: the wall-clock planner's steps slip with the load. Paced by log time instead of the stamps the axis
+  // setpoints may have no counterpart. Measured on this machine over five runs: 121 of 121 matched, axis difference
+  // median 0.02-0.93 deg, 90 % 0.03-1.2 deg, |dOmega|/Omega 90 % 0.03-0.9 %; beside other tests (ctest -j2) median
+  // 1.2 deg, 90 % 1.6 deg, 1.2 %: the wall-clock planner's steps slip with the machine's load. Paced by log time instead of the stamps the axis
   // drifted to 15 deg (median ~7 deg): the bounds tell the two apart.
   EXPECT_GE(angles.size(), original.size() * 60 / 100) << planner->logTail();
   EXPECT_LE(quantile(angles, 0.5), 2.0);
