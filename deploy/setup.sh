@@ -10,6 +10,7 @@ PACKAGES=(
   libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcomedi-dev
+  libevdev-dev
   python3 iproute2 procps
 )
 # Test-only tools (deploy/test.sh): docker-compose validates the bench's compose files (no engine needed).

@@ -3,7 +3,7 @@ include(GoogleTest)
 # Unit tests: each folder tests/unit/<area>/ becomes one executable unit_<area>; every test case is its own
 # ctest entry (label "unit"), so ctest -j runs them in parallel.
 set(ROTAMAG_TEST_LIBS rotamag_core rotamag_config GTest::gtest_main GTest::gmock nlohmann_json::nlohmann_json)
-foreach(lib rotamag_dds rotamag_plant rotamag_drive_core rotamag_drive rotamag_motor_drive rotamag_planner rotamag_cli_lib rotamag_bench_lib rotamag_vision
+foreach(lib rotamag_dds rotamag_plant rotamag_drive_core rotamag_drive rotamag_motor_drive rotamag_planner rotamag_cli_lib rotamag_teleop_lib rotamag_bench_lib rotamag_vision
             rotamag_sensitivity)
   if(TARGET ${lib})
     list(APPEND ROTAMAG_TEST_LIBS ${lib})

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include "ack_command.h"
 #include "axis_response.h"
 #include "calibrate_swimmer.h"
 #include "dds_experiment.h"
@@ -35,6 +36,7 @@
 #include "rotamag/camera/camera_calibration.h"
 #include "solve_commands.h"
 #include "stepout_solve.h"
+#include "teleop_command.h"
 #include "waypoints_file.h"
 
 namespace rotamag {
@@ -57,24 +59,15 @@ int runSolve(const std::string& what, nlohmann::json (*solve)(const nlohmann::js
   return 2;
 }
 
-// Publishes one command sample reliably: waits (bounded) for a subscriber first.
+// Publishes one command sample reliably (waits, bounded, for a subscriber first) and waits for its answer:
+// "accepted" / "rejected: <reason>" (issue 11, ack_command.h).
 template <class PubSubT, class T>
-int sendCommand(const char* topic, T& sample, const std::string& what, double wait_s) {
-  dds::Node node("rotamag-cli");
-  auto w = node.template makeWriter<PubSubT>(topic, "command");
-  if (!w->waitForMatch(std::chrono::milliseconds(static_cast<int>(wait_s * 1000)))) {
-    std::cerr << "rotamag: no subscriber for " << topic << " within " << wait_s << " s (is the service running on domain "
-              << node.domain() << "?)" << std::endl;
-    return 3;
-  }
-  if (!w->write(sample)) {
-    std::cerr << "rotamag: DDS refused the " << what << std::endl;
-    return 3;
-  }
-  // Let the reliable protocol deliver before the participant goes away.
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  std::cout << "sent " << what << std::endl;
-  return 0;
+int sendCommand(const char* topic, T& sample, const std::string& what, msg::AckResponder decides, double wait_s,
+                double timeout_s) {
+  cli::AckWait w;
+  w.match_timeout = wait_s;
+  w.timeout = timeout_s;
+  return cli::sendAcknowledged<PubSubT>(topic, sample, what, decides, w);
 }
 
 std::string vec(const msg::Vector3& v, double scale, int prec = 3) {
@@ -201,6 +194,22 @@ int run(int argc, char** argv) {
   auto* enable = app.add_subcommand("enable", "re-enable the coil drive after a stop");
   stop->add_option("--wait", wait_s, "seconds to wait for the drive");
   enable->add_option("--wait", wait_s, "seconds to wait for the drive");
+  double ack_timeout = 2.0;  // issue 11: every command waits this long for its answer on rotamag/operator/ack
+  for (auto* sub : {velocity, goal, path, cancel, stop, enable})
+    sub->add_option("--timeout", ack_timeout, "seconds to wait for the answer (accepted / rejected)")
+        ->check(CLI::PositiveNumber);
+
+  // teleop (issue 11): gamepad -> velocity commands with a dead-man button (docs/cli.md "Teleop")
+  auto* teleop = app.add_subcommand("teleop", "drive a device with a gamepad (dead-man button, deploy/config/teleop.yaml)");
+  teleop::TeleopRun teleop_run;
+  teleop_run.config_path = configPath("teleop.yaml");
+  teleop->add_option("--config", teleop_run.config_path, "teleop YAML")->check(CLI::ExistingFile);
+  teleop->add_option("--input", teleop_run.input, "input device (overrides the config's input)");
+  teleop->add_option("--replay", teleop_run.replay, "replay a recorded event stream instead of a device")
+      ->check(CLI::ExistingFile);
+  teleop->add_option("--record", teleop_run.record, "also write the events read to this file (for --replay)");
+  teleop->add_option("--duration", teleop_run.duration, "stop after this many seconds")->check(CLI::NonNegativeNumber);
+  teleop->add_option("--wait", teleop_run.wait, "seconds to wait for the planner");
 
   auto* status = app.add_subcommand("status", "live view of devices, planner, drive, coils and health");
   double duration = 0;
@@ -218,7 +227,11 @@ int run(int argc, char** argv) {
   auto* magnet_cancel = magnet->add_subcommand("cancel", "cancel the magnet task: the motor drive retracts");
   std::string magnet_device;
   magnet_cancel->add_option("--device", magnet_device, "device id (default: whatever task runs)");
-  for (auto* sub : {magnet_task, magnet_cancel}) sub->add_option("--wait", wait_s, "seconds to wait for the planner");
+  for (auto* sub : {magnet_task, magnet_cancel}) {
+    sub->add_option("--wait", wait_s, "seconds to wait for the planner");
+    sub->add_option("--timeout", ack_timeout, "seconds to wait for the answer (accepted / rejected)")
+        ->check(CLI::PositiveNumber);
+  }
 
   auto* calibrate = app.add_subcommand("calibrate", "calibration routines");
   calibrate->require_subcommand(1);
@@ -325,7 +338,8 @@ int run(int argc, char** argv) {
       msg::VelocityCommand cmd;
       cmd.device_id(device);
       cmd.velocity(toMsg(vel));
-      return sendCommand<msg::VelocityCommandPubSubType>(dds::topic::kVelocityCommand, cmd, "velocity command", wait_s);
+      return sendCommand<msg::VelocityCommandPubSubType>(dds::topic::kVelocityCommand, cmd, "velocity command",
+                                                        msg::RESPONDER_PLANNER, wait_s, ack_timeout);
     }
     if (*goal || *path || *cancel) {
       msg::PositionGoal g;
@@ -352,7 +366,8 @@ int run(int argc, char** argv) {
         }
       }
       return sendCommand<msg::PositionGoalPubSubType>(dds::topic::kPositionGoal, g,
-                                                      *cancel ? "cancel" : "position goal", wait_s);
+                                                      *cancel ? "cancel" : *path ? "path" : "position goal",
+                                                      msg::RESPONDER_PLANNER, wait_s, ack_timeout);
     }
     if (*magnet_task || *magnet_cancel) {
       msg::MagnetTask t;
@@ -382,15 +397,18 @@ int run(int argc, char** argv) {
         t.enable(false);
       }
       return sendCommand<msg::MagnetTaskPubSubType>(dds::topic::kMagnetTask, t,
-                                                    *magnet_task ? "magnet task" : "magnet cancel", wait_s);
+                                                    *magnet_task ? "magnet task" : "magnet cancel",
+                                                    msg::RESPONDER_PLANNER, wait_s, ack_timeout);
     }
     if (*stop || *enable) {
       msg::DriveControl c;
       c.enable(bool(*enable));
       c.reason(*stop ? "operator stop (rotamag stop)" : "operator enable (rotamag enable)");
-      return sendCommand<msg::DriveControlPubSubType>(dds::topic::kDriveControl, c, *stop ? "stop" : "enable", wait_s);
+      return sendCommand<msg::DriveControlPubSubType>(dds::topic::kDriveControl, c, *stop ? "stop" : "enable",
+                                                      msg::RESPONDER_DRIVE, wait_s, ack_timeout);
     }
     if (*status) return runStatus(duration, count);
+    if (*teleop) return teleop::runTeleop(teleop_run);
     if (*cal_swimmer) {
       dds::shutdown::install();
       dds::Node node("rotamag-calibrate");

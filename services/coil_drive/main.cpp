@@ -12,6 +12,7 @@
 #include "dds_adapter.h"
 #include "rotamag/config/coil_config.h"
 #include "rotamag/dds/node.h"
+#include "rotamag/dds/operator_ack.h"
 #include "rotamag/dds/sim_clock.h"
 #include "rotamag/drive/drive_config.h"
 #include "rotamag/drive/drive_controller.h"
@@ -113,10 +114,11 @@ int run(int argc, char** argv) {
       [&inbox](const msg::RotatingFieldSetpoint& m, const eprosima::fastdds::dds::SampleInfo&) {
         inbox.pushSetpoint(fromMsg(m));
       });
+  rdds::OperatorAckWriter acks(node, msg::RESPONDER_DRIVE);  // answers stop / enable (issue 11)
   auto control_reader = node.makeReader<msg::DriveControlPubSubType>(
       rdds::topic::kDriveControl, "command",
       [&inbox](const msg::DriveControl& m, const eprosima::fastdds::dds::SampleInfo&) {
-        inbox.pushControl(m.enable(), m.reason().to_string());
+        inbox.pushControl(m.enable(), m.reason().to_string(), m.command_id());
       });
 
   if (realtime && clock.simulated()) {
@@ -169,7 +171,8 @@ int run(int argc, char** argv) {
     for (const DriveInbox::Item& it : items) {
       if (it.is_control) {
         spdlog::info("[coil_drive] DriveControl enable={} reason='{}'", it.enable, it.reason);
-        drive.applyControl(it.enable, it.reason, now);
+        const ControlResult r = drive.applyControl(it.enable, it.reason, now);
+        acks.answer(it.command_id, it.enable ? "enable" : "stop", r.accepted, r.reason);
         continue;
       }
       const SetpointResult r = drive.applySetpoint(it.setpoint, now);

@@ -7,6 +7,7 @@
 
 #include "rotamag/dds/msg_convert.h"
 #include "rotamag/dds/node.h"
+#include "rotamag/dds/operator_ack.h"
 #include "rotamag/dds/sim_clock.h"
 #include "rotamag/msg/coilPubSubTypes.h"
 #include "rotamag/msg/devicePubSubTypes.h"
@@ -125,11 +126,13 @@ int runMagnetPlanner(const std::string& config_path) {
     auto status_writer =
         node.makeWriter<msg::MagnetPlannerStatusPubSubType>(dds::topic::kMagnetPlannerStatus, "stream");
     MagnetNodeSink sink(node, *setpoint_writer, *status_writer);
+    dds::OperatorAckWriter acks(node, msg::RESPONDER_PLANNER);  // answers commands with a command_id (issue 11)
 
     auto task_reader = node.makeReader<msg::MagnetTaskPubSubType>(
         dds::topic::kMagnetTask, "command", [&](const msg::MagnetTask& t, const auto&) {
           std::lock_guard<std::mutex> lock(mutex);
-          planner.task(fromMsg(t), clk.nowNs(), sink);
+          const CommandResult r = planner.task(fromMsg(t), clk.nowNs(), sink);
+          acks.answer(t.command_id(), t.enable() ? "magnet_task" : "magnet_cancel", r.accepted, r.reason);
         });
     auto pose_reader = node.makeReader<msg::DevicePosePubSubType>(
         dds::topic::kDevicePose, "stream", [&](const msg::DevicePose& p, const auto&) {

@@ -13,6 +13,7 @@
 #include "rotamag/config/coil_config.h"
 #include "rotamag/dds/msg_convert.h"
 #include "rotamag/dds/node.h"
+#include "rotamag/dds/operator_ack.h"
 #include "rotamag/dds/sim_clock.h"
 #include "rotamag/msg/coilPubSubTypes.h"
 #include "rotamag/msg/devicePubSubTypes.h"
@@ -117,11 +118,14 @@ int run(int argc, char** argv) {
     auto setpoint_writer = node.makeWriter<msg::RotatingFieldSetpointPubSubType>(dds::topic::kFieldSetpoint, "setpoint");
     auto status_writer = node.makeWriter<msg::PlannerStatusPubSubType>(dds::topic::kPlannerStatus, "stream");
     NodeSink sink(node, *setpoint_writer, *status_writer);
+    dds::OperatorAckWriter acks(node, msg::RESPONDER_PLANNER);  // answers commands with a command_id (issue 11)
 
     auto velocity_reader = node.makeReader<msg::VelocityCommandPubSubType>(
         dds::topic::kVelocityCommand, "command", [&](const msg::VelocityCommand& cmd, const auto&) {
           std::lock_guard<std::mutex> lock(mutex);
-          planner.velocityCommand(cmd.device_id().to_string(), fromMsg(cmd.velocity()), sink);
+          const CommandResult r = planner.velocityCommand(cmd.device_id().to_string(), fromMsg(cmd.velocity()), sink,
+                                                          {cmd.timeout(), clk.nowNs()});
+          acks.answer(cmd.command_id(), "velocity", r.accepted, r.reason);
         });
     auto pose_reader = node.makeReader<msg::DevicePosePubSubType>(
         dds::topic::kDevicePose, "stream", [&](const msg::DevicePose& p, const auto&) {
@@ -139,7 +143,9 @@ int run(int argc, char** argv) {
           std::vector<GoalWaypoint> wps;
           wps.reserve(g.waypoints().size());
           for (const auto& w : g.waypoints()) wps.push_back({fromMsg(w.position()), w.speed()});
-          planner.goal(g.device_id().to_string(), wps, g.tolerance(), g.hold_last(), clk.nowNs(), sink);
+          const CommandResult r =
+              planner.goal(g.device_id().to_string(), wps, g.tolerance(), g.hold_last(), clk.nowNs(), sink);
+          acks.answer(g.command_id(), wps.empty() ? "cancel" : "goal", r.accepted, r.reason);
         });
     auto control_reader = node.makeReader<msg::DriveControlPubSubType>(
         dds::topic::kDriveControl, "command", [&](const msg::DriveControl& c, const auto&) {

@@ -16,6 +16,7 @@
 #include "dds_adapter.h"
 #include "rotamag/config/coil_config.h"  // configPath, ConfigError
 #include "rotamag/dds/node.h"
+#include "rotamag/dds/operator_ack.h"
 #include "rotamag/dds/sim_clock.h"
 #include "rotamag/drive_core/loop_timing.h"
 #include "rotamag/motor_drive/canopen_motor_port.h"
@@ -95,10 +96,11 @@ int run(int argc, char** argv) {
   auto setpoint_reader = node.makeReader<msg::MagnetSetpointPubSubType>(
       rdds::topic::kMagnetSetpoint, "setpoint",
       [&inbox](const msg::MagnetSetpoint& m, const eprosima::fastdds::dds::SampleInfo&) { inbox.pushSetpoint(fromMsg(m)); });
+  rdds::OperatorAckWriter acks(node, msg::RESPONDER_DRIVE);  // answers stop / enable (issue 11)
   auto control_reader = node.makeReader<msg::DriveControlPubSubType>(
       rdds::topic::kDriveControl, "command",
       [&inbox](const msg::DriveControl& m, const eprosima::fastdds::dds::SampleInfo&) {
-        inbox.pushControl(m.enable(), m.reason().to_string());
+        inbox.pushControl(m.enable(), m.reason().to_string(), m.command_id());
       });
 
   if (realtime && clock.simulated()) {
@@ -148,7 +150,8 @@ int run(int argc, char** argv) {
     for (const MotorInbox::Item& it : items) {
       if (it.is_control) {
         spdlog::info("[motor_drive] DriveControl enable={} reason='{}'", it.enable, it.reason);
-        drive.applyControl(it.enable, it.reason, now);
+        const ControlResult r = drive.applyControl(it.enable, it.reason, now);
+        acks.answer(it.command_id, it.enable ? "enable" : "stop", r.accepted, r.reason);
         continue;
       }
       const SetpointResult r = drive.applySetpoint(it.setpoint, now);

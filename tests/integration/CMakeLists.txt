@@ -168,3 +168,18 @@ if(TARGET rotamag-localization)
     set_tests_properties(integration_fault_matrix.${t} PROPERTIES RESOURCE_LOCK stack)
   endforeach()
 endif()
+
+# Operator at the rig (issue 11): command acknowledgements from the planner and both drives, and teleop from a
+# recorded gamepad stream. The coil stacks take turns with the other stacks (RESOURCE_LOCK stack).
+if(TARGET rotamag-motor-drive)
+  add_executable(integration_operator_ack operator_ack_test.cpp)
+  target_link_libraries(integration_operator_ack PRIVATE rotamag_test_support GTest::gtest_main)
+  add_dependencies(integration_operator_ack rotamag rotamag-plant-sim rotamag-coil-drive rotamag-field-planner
+                   rotamag-motor-drive)
+  foreach(t OperatorAck.VelocityRejectedAboveMaxSpeedAcceptedBelow OperatorAck.GoalPathAndCancelAnsweredByThePlanner
+            OperatorAck.StopAndEnableAnsweredByTheCoilDrive OperatorAck.MotorDriveAndMagnetPlannerAnswer
+            OperatorAck.TeleopMovesTheSwimmerAndReleaseOrKillStopsIt)
+    rotamag_integration_test(integration_operator_ack ${t})
+    set_tests_properties(integration_operator_ack.${t} PROPERTIES RESOURCE_LOCK stack)
+  endforeach()
+endif()

@@ -503,5 +503,30 @@ TEST(DriveCore, StreamedOutputSeamIsOffByDefault) {
   EXPECT_THROW(port.writeSchedule(s, true), std::logic_error);
 }
 
+// Issue 11: the operator's answer to a DriveControl. A stop is always accepted (and stops: the output ramps to
+// zero); an enable is accepted and re-arms, except while the drive shuts down, when it is refused with the reason
+// and changes nothing.
+TEST(DriveCore, ControlAnswersTheOperator) {
+  Rig rig;
+  rig.hold(5.0, 1.0);
+  ASSERT_EQ(rig.core->mode(), DriveMode::kRunning);
+  const ControlResult stop = rig.core->applyControl(false, "operator stop", rig.t);
+  EXPECT_TRUE(stop.accepted);
+  EXPECT_TRUE(stop.reason.empty());
+  rig.run(2.0);
+  EXPECT_EQ(rig.core->mode(), DriveMode::kDisabled);
+  EXPECT_EQ(rig.core->status().outputs.value[0], 0.0);
+  const ControlResult again = rig.core->applyControl(false, "second stop", rig.t);
+  EXPECT_TRUE(again.accepted);  // a stop is never refused
+  const ControlResult go = rig.core->applyControl(true, "go", rig.t);
+  EXPECT_TRUE(go.accepted);
+  EXPECT_EQ(rig.core->mode(), DriveMode::kIdle);
+  rig.core->requestShutdown();
+  const ControlResult late = rig.core->applyControl(true, "too late", rig.t);
+  EXPECT_FALSE(late.accepted);
+  EXPECT_NE(late.reason.find("shutting down"), std::string::npos) << late.reason;
+  EXPECT_EQ(rig.core->mode(), DriveMode::kDisabled);
+}
+
 }  // namespace
 }  // namespace rotamag::drive

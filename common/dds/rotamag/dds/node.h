@@ -76,6 +76,7 @@ inline constexpr const char* kMagnetPlannerStatus = "rotamag/magnet/planner_stat
 inline constexpr const char* kHealth = "rotamag/health";
 inline constexpr const char* kClockTick = "rotamag/clock/tick";
 inline constexpr const char* kClockAck = "rotamag/clock/ack";
+inline constexpr const char* kOperatorAck = "rotamag/operator/ack";
 }  // namespace topic
 
 // Health states on the wire (health.idl).

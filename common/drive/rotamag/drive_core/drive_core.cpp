@@ -206,22 +206,23 @@ SetpointResult DriveCoreBase::running(const Grant& grant) {
   return {true, true, {}};
 }
 
-void DriveCoreBase::applyControl(bool enable, const std::string& reason, double /*now*/) {
+ControlResult DriveCoreBase::applyControl(bool enable, const std::string& reason, double /*now*/) {
   const std::string why = reason.empty() ? std::string() : ": " + reason;
   if (!enable) {
     operator_enabled_ = false;
     allocator_.clearRequest();
     allocator_.rampToZero(kUnbounded);
     setMode(DriveMode::kDisabled, "DriveControl disable" + why);
-    return;
+    return {true, {}};
   }
-  if (shutdown_) return;
+  if (shutdown_) return {false, "drive shutting down"};
   operator_enabled_ = true;
   if (status_.mode == DriveMode::kDisabled || status_.mode == DriveMode::kFault) {
     // Re-armed at zero: the drive runs again only on the next valid setpoint, never on a stale one.
     allocator_.rampToZero(kUnbounded);
     setMode(DriveMode::kIdle, "DriveControl enable" + why);
   }
+  return {true, {}};
 }
 
 void DriveCoreBase::requestShutdown() {

@@ -45,6 +45,13 @@ struct SetpointResult {
   std::string reason;     // why not accepted / not applied
 };
 
+// The answer to an operator DriveControl (issue 11): the drive's main publishes it on rotamag/operator/ack.
+// A stop is never refused; an enable is refused while the drive shuts down (it would not run again).
+struct ControlResult {
+  bool accepted = false;
+  std::string reason;     // why rejected (empty when accepted)
+};
+
 struct DriveCoreConfig {
   double watchdog_timeout = 0.5;    // [s] no valid setpoint for this long while running -> ramp to zero
   double shutdown_ramp_time = 0.2;  // [s] requestShutdown(): at zero within this time
@@ -87,8 +94,8 @@ class DriveCoreBase {
   DriveCoreBase& operator=(const DriveCoreBase&) = delete;
 
   // Control: enable = false ramps to zero and disables; enable = true re-arms (clears a fault) to idle, and
-  // the drive runs again only on the next valid setpoint, never on a stale one.
-  void applyControl(bool enable, const std::string& reason, double now);
+  // the drive runs again only on the next valid setpoint, never on a stale one. Returns the operator's answer.
+  ControlResult applyControl(bool enable, const std::string& reason, double now);
   // One loop period: watchdog, allocator step, finiteness, hard limits, exactly one port write (or zero),
   // then the port read when it measures. `now` is a monotonic time [s].
   void tick(double now);

@@ -19,6 +19,7 @@ class SetpointInbox {
     Setpoint setpoint;
     bool enable = true;
     std::string reason;
+    uint64_t command_id = 0;  // the operator's id for its acknowledgement (0 = none wanted)
   };
 
   SetpointInbox() { pending_.reserve(kCapacity); }
@@ -29,11 +30,12 @@ class SetpointInbox {
     push(std::move(it));
   }
 
-  void pushControl(bool enable, const std::string& reason) {
+  void pushControl(bool enable, const std::string& reason, uint64_t command_id = 0) {
     Item it;
     it.is_control = true;
     it.enable = enable;
     it.reason = reason;
+    it.command_id = command_id;
     push(std::move(it));
   }
 

@@ -26,9 +26,10 @@ SetpointResult DriveController::applySetpoint(const FieldSetpoint& sp, double no
   return r;
 }
 
-void DriveController::applyControl(bool enable, const std::string& reason, double now) {
-  core_.applyControl(enable, reason, now);
+ControlResult DriveController::applyControl(bool enable, const std::string& reason, double now) {
+  const ControlResult r = core_.applyControl(enable, reason, now);
   updateStatus();
+  return r;
 }
 
 void DriveController::requestShutdown() {

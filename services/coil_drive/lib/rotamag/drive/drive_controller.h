@@ -60,7 +60,7 @@ class DriveController {
   // `now` is a monotonic time [s]. Invalid setpoints are rejected with the reason; the target is unchanged.
   SetpointResult applySetpoint(const FieldSetpoint& sp, double now);
   // DriveControl: enable = false ramps to zero and disables; enable = true re-arms (clears a fault) to idle.
-  void applyControl(bool enable, const std::string& reason, double now);
+  ControlResult applyControl(bool enable, const std::string& reason, double now);  // the operator's answer
   // One loop period: watchdog, synthesis, allocation, clamp, port write, port read. One write per tick.
   void tick(double now);
 

@@ -1,6 +1,7 @@
 #include "rotamag/planner/field_planner.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "rotamag/config/coil_config.h"
@@ -53,29 +54,41 @@ bool FieldPlanner::positionMode(const std::string& device_id) const {
 
 void FieldPlanner::stopDevice(Device& d) {
   d.position_mode = false;
+  d.lease_timeout = 0;
   d.follower.clear();
   d.planner.stop();
   send_disable_ = true;
 }
 
-bool FieldPlanner::velocityCommand(const std::string& device_id, const Vec3& velocity, PlannerSink& sink) {
+CommandResult FieldPlanner::velocityCommand(const std::string& device_id, const Vec3& velocity, PlannerSink& sink,
+                                            const VelocityLease& lease) {
   auto it = devices_.find(device_id);
   if (it == devices_.end()) {
     sink.count("rejected_commands");
-    sink.error("velocity command for unknown device '" + device_id + "'");
-    return false;
+    const std::string why = "unknown device '" + device_id + "'";
+    sink.error("velocity command for " + why);
+    return CommandResult::reject(why);
+  }
+  if (!(std::isfinite(lease.timeout) && lease.timeout >= 0)) {
+    sink.count("rejected_commands");
+    const std::string why = "timeout must be a finite number of seconds >= 0";
+    sink.error("velocity command rejected: " + why);
+    return CommandResult::reject(why);
   }
   try {
     it->second.planner.setRequestedVelocity(velocity);
   } catch (const std::exception& e) {
     sink.count("rejected_commands");
     sink.error(std::string("velocity command rejected: ") + e.what());
-    return false;
+    return CommandResult::reject(e.what());
   }
-  it->second.position_mode = false;  // an operator velocity overrides a path
-  it->second.follower.clear();
+  Device& d = it->second;
+  d.position_mode = false;  // an operator velocity overrides a path
+  d.follower.clear();
+  d.lease_timeout = lease.timeout;
+  d.lease_start_ns = lease.now_ns;
   sink.count("velocity_commands");
-  return true;
+  return CommandResult::accept();
 }
 
 bool FieldPlanner::pose(const std::string& device_id, const Vec3& position, int64_t frame_stamp_ns, int64_t now_ns,
@@ -97,26 +110,29 @@ bool FieldPlanner::pose(const std::string& device_id, const Vec3& position, int6
   return config_.step_on_pose && d.position_mode && device_id == config_.active_device;
 }
 
-bool FieldPlanner::goal(const std::string& device_id, const std::vector<GoalWaypoint>& waypoints, double tolerance,
-                        bool hold_last, int64_t now_ns, PlannerSink& sink) {
+CommandResult FieldPlanner::goal(const std::string& device_id, const std::vector<GoalWaypoint>& waypoints,
+                                 double tolerance, bool hold_last, int64_t now_ns, PlannerSink& sink) {
   auto it = devices_.find(device_id);
   if (it == devices_.end()) {
     sink.count("rejected_commands");
-    sink.error("position goal for unknown device '" + device_id + "'");
-    return false;
+    const std::string why = "unknown device '" + device_id + "'";
+    sink.error("position goal for " + why);
+    return CommandResult::reject(why);
   }
   Device& d = it->second;
   if (waypoints.empty()) {  // cancel: stop commanding motion
     stopDevice(d);
     sink.count("goals_cancelled");
-    return true;
+    return CommandResult::accept();
   }
   const double age = (now_ns - d.pose_time_ns) * 1e-9;
   if (!d.has_pose || age > config_.localization_timeout) {
     sink.count("rejected_commands");
-    sink.error("position goal for '" + device_id +
-               "' rejected: no localized pose (closed loop needs rotamag/device/pose)");
-    return false;
+    const std::string why =
+        d.has_pose ? "localized pose too old (" + std::to_string(age) + " s; closed loop needs rotamag/device/pose)"
+                   : "no localized pose (closed loop needs rotamag/device/pose)";
+    sink.error("position goal for '" + device_id + "' rejected: " + why);
+    return CommandResult::reject(why);
   }
   std::vector<PathWaypoint> wps;
   wps.reserve(waypoints.size());
@@ -126,13 +142,14 @@ bool FieldPlanner::goal(const std::string& device_id, const std::vector<GoalWayp
   } catch (const std::exception& e) {
     sink.count("rejected_commands");
     sink.error(std::string("position goal rejected: ") + e.what());
-    return false;
+    return CommandResult::reject(e.what());
   }
   d.planner.setRequestedVelocity(Vec3::Zero());
   d.position_mode = true;
   d.hold_last = hold_last;
+  d.lease_timeout = 0;
   sink.count("goals");
-  return true;
+  return CommandResult::accept();
 }
 
 void FieldPlanner::stopAll(PlannerSink& sink) {
@@ -160,6 +177,15 @@ void FieldPlanner::stepDevice(const std::string& id, Device& d, int64_t now_ns, 
     planner.setMeasuredAxis(d.axis);
   } else {
     planner.clearMeasuredAxis();
+  }
+  if (!d.position_mode && d.lease_timeout > 0 && planner.output().active &&
+      (now_ns - d.lease_start_ns) * 1e-9 > d.lease_timeout) {
+    // The velocity command's lease ran out (teleop killed, or its dead-man released): stop as on a cancel.
+    const double age = (now_ns - d.lease_start_ns) * 1e-9;
+    stopDevice(d);
+    sink.count("velocity_timeouts");
+    sink.info("velocity command for '" + id + "' expired (no newer command for " + std::to_string(age) +
+              " s, timeout " + std::to_string(d.lease_timeout) + " s): motion stopped until a new command");
   }
   if (d.position_mode) {
     const double age = (now_ns - d.pose_time_ns) * 1e-9;

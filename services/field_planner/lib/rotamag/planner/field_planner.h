@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "rotamag/control/path_follower.h"
+#include "rotamag/planner/command_result.h"
 #include "rotamag/planner/device_gains.h"
 #include "rotamag/planner/planner_config.h"
 #include "rotamag/planner/velocity_planner.h"
@@ -46,6 +47,14 @@ class PlannerSink {
   virtual void info(const std::string& /*message*/) {}
 };
 
+// An operator velocity command's lease (issue 11, teleop): with timeout > 0 the planner stops the motion (as on a
+// cancel: the drive goes to zero) unless a newer command arrives within `timeout` of `now_ns` (the caller's
+// clock). A gamepad's teleop sends one at its rate: killed, it stops the swimmer. 0 = hold until the next command.
+struct VelocityLease {
+  double timeout = 0;  // [s]
+  int64_t now_ns = 0;
+};
+
 struct GoalWaypoint {
   Vec3 position = Vec3::Zero();
   double speed = 0;  // [m/s]; 0 = the follower's default speed
@@ -56,16 +65,17 @@ class FieldPlanner {
   // Throws ConfigError / std::invalid_argument on a bad configuration. `now_ns` starts the periodic steps.
   FieldPlanner(const PlannerConfig& config, int64_t now_ns);
 
-  // Inputs. Each returns false (and reports why) when rejected; nothing changes then.
-  bool velocityCommand(const std::string& device_id, const Vec3& velocity, PlannerSink& sink);
+  // Inputs. Each returns the answer (the operator's acknowledgement); rejected, it reports why and nothing changes.
+  CommandResult velocityCommand(const std::string& device_id, const Vec3& velocity, PlannerSink& sink,
+                                const VelocityLease& lease = {});
   // Returns true when a control step should run at once (a pose for the active device in position mode,
   // closed_loop.step_on_pose): the caller then calls step() without waiting for the next tick.
   // `axis`: the localized x_h, or nullptr when the pose has none.
   bool pose(const std::string& device_id, const Vec3& position, int64_t frame_stamp_ns, int64_t now_ns,
             PlannerSink& sink, const Vec3* axis = nullptr);
   // An empty waypoint list cancels (stops commanding motion, drive to zero).
-  bool goal(const std::string& device_id, const std::vector<GoalWaypoint>& waypoints, double tolerance,
-            bool hold_last, int64_t now_ns, PlannerSink& sink);
+  CommandResult goal(const std::string& device_id, const std::vector<GoalWaypoint>& waypoints, double tolerance,
+                     bool hold_last, int64_t now_ns, PlannerSink& sink);
   // DriveControl enable = false: every device stops; motion resumes only on a new command.
   void stopAll(PlannerSink& sink);
 
@@ -96,6 +106,8 @@ class FieldPlanner {
     bool position_mode = false;
     bool hold_last = true;        // of the current goal: false = stop commanding motion once arrived
     int64_t last_step_ns = 0;     // dt of the next step
+    double lease_timeout = 0;     // [s] of the velocity command in force (0 = none)
+    int64_t lease_start_ns = 0;   // when it arrived
   };
 
   void stopDevice(Device& d);

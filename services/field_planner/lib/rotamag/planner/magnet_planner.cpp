@@ -62,11 +62,11 @@ double MagnetPlanner::travelPerRadian(const Vec3& direction) const {
   return f.omega > 0 ? 1.0 / f.omega : 0.0;
 }
 
-bool MagnetPlanner::task(const MagnetTask& t, int64_t now_ns, MagnetPlannerSink& sink) {
+CommandResult MagnetPlanner::task(const MagnetTask& t, int64_t now_ns, MagnetPlannerSink& sink) {
   auto reject = [&](const std::string& why) {
     sink.count("rejected_commands");
     sink.error("magnet task rejected: " + why);
-    return false;
+    return CommandResult::reject(why);
   };
   // An empty device_id means the active device (a cancel or a task written for "whatever runs").
   if (!t.device_id.empty() && t.device_id != config_.active_device)
@@ -74,7 +74,7 @@ bool MagnetPlanner::task(const MagnetTask& t, int64_t now_ns, MagnetPlannerSink&
   if (!t.enable) {
     if (active_) finish(sink, "magnet task cancelled", false);
     send_disable_ = true;
-    return true;
+    return CommandResult::accept();
   }
   if (!(std::isfinite(t.spin_rate) && t.spin_rate > 0)) return reject("spin_rate must be > 0 rad/s");
   if (!(std::isfinite(t.duration) && t.duration >= 0)) return reject("duration must be >= 0 s");
@@ -121,7 +121,7 @@ bool MagnetPlanner::task(const MagnetTask& t, int64_t now_ns, MagnetPlannerSink&
   has_fixed_ = false;
   sink.count("magnet_tasks");
   sink.info("magnet task accepted for " + t.device_id);
-  return true;
+  return CommandResult::accept();
 }
 
 void MagnetPlanner::pose(const std::string& device_id, const Vec3& position, int64_t frame_stamp_ns,

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "rotamag/device/device_model.h"
+#include "rotamag/planner/command_result.h"
 #include "rotamag/planner/lateral_gain_search.h"
 #include "rotamag/planner/magnet_placement.h"
 #include "rotamag/planner/magnet_trajectory.h"
@@ -110,8 +111,8 @@ class MagnetPlanner {
  public:
   MagnetPlanner(MagnetPlannerConfig config, int64_t now_ns);  // throws on a bad config
 
-  // Returns false (and reports why) when rejected; nothing changes then.
-  bool task(const MagnetTask& task, int64_t now_ns, MagnetPlannerSink& sink);
+  // Returns the answer (the operator's acknowledgement); rejected, it reports why and nothing changes.
+  CommandResult task(const MagnetTask& task, int64_t now_ns, MagnetPlannerSink& sink);
   void pose(const std::string& device_id, const Vec3& position, int64_t frame_stamp_ns, int64_t now_ns);
   void magnetState(const Vec3& position, int64_t now_ns);
   void stopAll(MagnetPlannerSink& sink);  // DriveControl enable = false

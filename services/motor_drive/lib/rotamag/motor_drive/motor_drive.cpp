@@ -22,9 +22,10 @@ SetpointResult MotorDrive::applySetpoint(const MagnetSetpoint& sp, double now) {
   return r;
 }
 
-void MotorDrive::applyControl(bool enable, const std::string& reason, double now) {
-  core_.applyControl(enable, reason, now);
+ControlResult MotorDrive::applyControl(bool enable, const std::string& reason, double now) {
+  const ControlResult r = core_.applyControl(enable, reason, now);
   updateStatus();
+  return r;
 }
 
 void MotorDrive::tick(double now) {

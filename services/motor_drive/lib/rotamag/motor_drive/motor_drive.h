@@ -17,6 +17,7 @@ namespace rotamag::motor {
 
 using drive::DriveEvent;
 using drive::DriveMode;
+using drive::ControlResult;
 using drive::SetpointResult;
 
 // What rotamag/magnet/drive_status carries (idl/magnet.idl MagnetDriveStatus).
@@ -51,7 +52,7 @@ class MotorDrive {
   MotorDrive(const MotorDriveConfig& config, MotorPort& port);
 
   SetpointResult applySetpoint(const MagnetSetpoint& sp, double now);
-  void applyControl(bool enable, const std::string& reason, double now);
+  ControlResult applyControl(bool enable, const std::string& reason, double now);  // the operator's answer
   void tick(double now);
   void requestShutdown();
   bool shutdownRequested() const { return core_.shutdownRequested(); }
