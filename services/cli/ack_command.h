@@ -2,6 +2,7 @@
 // Sends one operator command and waits (bounded) for its acknowledgement on rotamag/operator/ack (issue 11,
 // docs/cli.md "Acknowledgements"). The sample's command_id is set here; the answers are collected by
 // AckCollector (ack_collector.h).
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <iostream>
@@ -19,6 +20,7 @@ struct AckWait {
   double match_timeout = 5.0;  // [s] for a service to read the command (--wait)
   double timeout = 2.0;        // [s] for its answer once sent (--timeout)
   double linger = 0.3;         // [s] for the other readers' answers after the first deciding one
+  bool answer = true;          // false (--no-ack): send and exit 0, as before acknowledgements
 };
 
 // Exit codes: 0 accepted, 3 nobody reads the command (or DDS refused it), 4 rejected, 5 no answer in time.
@@ -48,13 +50,20 @@ int sendAcknowledged(const char* topic, T& sample, const std::string& what, msg:
               << " s (is the service running on domain " << node.domain() << "?)" << std::endl;
     return 3;
   }
-  // The answer comes back on another topic: its writer must have matched too, or a volatile answer is lost.
-  if (!reader->waitForMatch(match)) {
-    std::cerr << "rotamag: nobody answers on " << dds::topic::kOperatorAck << " within " << w.match_timeout
-              << " s (a service built before acknowledgements?)" << std::endl;
-    return 5;
+  if (!w.answer) {
+    if (!writer->write(sample)) {
+      std::cerr << "rotamag: DDS refused the " << what << std::endl;
+      return 3;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // reliable delivery before the participant goes
+    std::cout << "sent " << what << " (no answer awaited)" << std::endl;
+    return 0;
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the other readers' answer writers
+  // The answer comes back on another topic: its writer must have matched too, or a volatile answer is lost. A
+  // service that never answers (built before acknowledgements) still gets the command; the operator is told.
+  const double ack_match = std::min(w.match_timeout, w.timeout);
+  if (reader->waitForMatch(std::chrono::milliseconds(static_cast<int>(ack_match * 1000))))
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the other readers' answer writers
   const int readers = writer->matched();
   if (!writer->write(sample)) {
     std::cerr << "rotamag: DDS refused the " << what << std::endl;

@@ -63,10 +63,11 @@ int runSolve(const std::string& what, nlohmann::json (*solve)(const nlohmann::js
 // "accepted" / "rejected: <reason>" (issue 11, ack_command.h).
 template <class PubSubT, class T>
 int sendCommand(const char* topic, T& sample, const std::string& what, msg::AckResponder decides, double wait_s,
-                double timeout_s) {
+                double timeout_s, bool no_ack) {
   cli::AckWait w;
   w.match_timeout = wait_s;
   w.timeout = timeout_s;
+  w.answer = !no_ack;
   return cli::sendAcknowledged<PubSubT>(topic, sample, what, decides, w);
 }
 
@@ -195,9 +196,12 @@ int run(int argc, char** argv) {
   stop->add_option("--wait", wait_s, "seconds to wait for the drive");
   enable->add_option("--wait", wait_s, "seconds to wait for the drive");
   double ack_timeout = 2.0;  // issue 11: every command waits this long for its answer on rotamag/operator/ack
-  for (auto* sub : {velocity, goal, path, cancel, stop, enable})
+  bool no_ack = false;
+  for (auto* sub : {velocity, goal, path, cancel, stop, enable}) {
     sub->add_option("--timeout", ack_timeout, "seconds to wait for the answer (accepted / rejected)")
         ->check(CLI::PositiveNumber);
+    sub->add_flag("--no-ack", no_ack, "send without waiting for an answer (exit 0 once delivered)");
+  }
 
   // teleop (issue 11): gamepad -> velocity commands with a dead-man button (docs/cli.md "Teleop")
   auto* teleop = app.add_subcommand("teleop", "drive a device with a gamepad (dead-man button, deploy/config/teleop.yaml)");
@@ -231,6 +235,7 @@ int run(int argc, char** argv) {
     sub->add_option("--wait", wait_s, "seconds to wait for the planner");
     sub->add_option("--timeout", ack_timeout, "seconds to wait for the answer (accepted / rejected)")
         ->check(CLI::PositiveNumber);
+    sub->add_flag("--no-ack", no_ack, "send without waiting for an answer (exit 0 once delivered)");
   }
 
   auto* calibrate = app.add_subcommand("calibrate", "calibration routines");
@@ -339,7 +344,7 @@ int run(int argc, char** argv) {
       cmd.device_id(device);
       cmd.velocity(toMsg(vel));
       return sendCommand<msg::VelocityCommandPubSubType>(dds::topic::kVelocityCommand, cmd, "velocity command",
-                                                        msg::RESPONDER_PLANNER, wait_s, ack_timeout);
+                                                        msg::RESPONDER_PLANNER, wait_s, ack_timeout, no_ack);
     }
     if (*goal || *path || *cancel) {
       msg::PositionGoal g;
@@ -367,7 +372,7 @@ int run(int argc, char** argv) {
       }
       return sendCommand<msg::PositionGoalPubSubType>(dds::topic::kPositionGoal, g,
                                                       *cancel ? "cancel" : *path ? "path" : "position goal",
-                                                      msg::RESPONDER_PLANNER, wait_s, ack_timeout);
+                                                      msg::RESPONDER_PLANNER, wait_s, ack_timeout, no_ack);
     }
     if (*magnet_task || *magnet_cancel) {
       msg::MagnetTask t;
@@ -398,14 +403,14 @@ int run(int argc, char** argv) {
       }
       return sendCommand<msg::MagnetTaskPubSubType>(dds::topic::kMagnetTask, t,
                                                     *magnet_task ? "magnet task" : "magnet cancel",
-                                                    msg::RESPONDER_PLANNER, wait_s, ack_timeout);
+                                                    msg::RESPONDER_PLANNER, wait_s, ack_timeout, no_ack);
     }
     if (*stop || *enable) {
       msg::DriveControl c;
       c.enable(bool(*enable));
       c.reason(*stop ? "operator stop (rotamag stop)" : "operator enable (rotamag enable)");
       return sendCommand<msg::DriveControlPubSubType>(dds::topic::kDriveControl, c, *stop ? "stop" : "enable",
-                                                      msg::RESPONDER_DRIVE, wait_s, ack_timeout);
+                                                      msg::RESPONDER_DRIVE, wait_s, ack_timeout, no_ack);
     }
     if (*status) return runStatus(duration, count);
     if (*teleop) return teleop::runTeleop(teleop_run);

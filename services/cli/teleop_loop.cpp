@@ -32,6 +32,10 @@ TeleopEnd runTeleopLoop(InputEventSource& source, TeleopController& ctrl, Clock&
       ctrl.onEvent(ev, now);
       if (hooks.on_event) hooks.on_event(ev, now);
     }
+    if (now >= end_ns) {  // the end's zero (below) is the last command, not one more velocity at the same instant
+      how = TeleopEnd::kDuration;
+      break;
+    }
     if (auto v = ctrl.poll(now)) hooks.send(*v, now);
     stateChanged();
   }

@@ -208,7 +208,8 @@ TEST(TopicTools, EchoOverUdpOnlyFromAnotherProcess) {
   auto env = ddsEnvironment();
   env["ROTAMAG_DDS_PROFILES"] = udp_profiles;
   rotamag::testing::ServiceProcess publisher(
-      "velocity", {binDir() + "/rotamag", "velocity", "0.001", "-0.002", "0.003", "--device", "udp-dev", "--wait", "60"},
+      "velocity", {binDir() + "/rotamag", "velocity", "0.001", "-0.002", "0.003", "--device", "udp-dev", "--wait", "60",
+       "--no-ack"},
       env, scratch + "/velocity.log");
 
   const auto health = runCli({"echo", "rotamag/health", "--count", "1", "--timeout", "30"}, 45s, scratch,
@@ -263,7 +264,7 @@ TEST(TopicTools, EchoAcrossTwoNetworkNamespaces) {
   env["ROTAMAG_DDS_PROFILES"] = profiles_a;
   rotamag::testing::ServiceProcess publisher(
       "velocity", {"/usr/sbin/ip", "netns", "exec", hosts.a, binDir() + "/rotamag", "velocity", "0.004", "0.005",
-                   "-0.006", "--device", "far-dev", "--wait", "60"},
+                   "-0.006", "--device", "far-dev", "--wait", "60", "--no-ack"},
       env, scratch + "/velocity.log");
   const std::vector<std::string> on_b = {"/usr/sbin/ip", "netns", "exec", hosts.b};
   const std::map<std::string, std::string> env_b = {{"ROTAMAG_DDS_PROFILES", profiles_b}};

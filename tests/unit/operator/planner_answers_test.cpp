@@ -90,7 +90,9 @@ TEST(PlannerAnswers, VelocityLeaseStopsTheMotionWhenItRunsOut) {
       last_command = now;
     }
     p.step(now, sink);
-    if (now < 2000 * kMs) ASSERT_TRUE(p.output(id).active) << "stopped at " << now * 1e-9 << " s";
+    if (now < 2000 * kMs) {
+      ASSERT_TRUE(p.output(id).active) << "stopped at " << now * 1e-9 << " s";
+    }
     if (!p.output(id).active) break;
   }
   ASSERT_FALSE(p.output(id).active);

@@ -157,11 +157,9 @@ TEST(Teleop, RecordedStreamGivesTheVelocityCommands) {
       zero_times.push_back(c.t);
       continue;
     }
-    if (c.t < 2.0 - 1e-9 || (c.t >= 4.0 - 1e-9 && c.t < 4.0 + 1e-9)) {
-      if (c.t < 2.0) {
-        EXPECT_LT((c.v - Vec3(s, 0, 0)).norm(), 1e-15) << c.t;
-        ++plain;
-      }
+    if (c.t < 2.0 - 1e-9) {
+      EXPECT_LT((c.v - Vec3(s, 0, 0)).norm(), 1e-15) << c.t;
+      ++plain;
     } else if (c.t < 7.0 - 1e-9) {
       EXPECT_LT((c.v - diag).norm(), 1e-12) << c.t << ": " << c.v.transpose();
       EXPECT_NEAR(c.v.norm(), s, 1e-15);  // capped: a diagonal is no faster
