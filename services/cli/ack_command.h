@@ -50,6 +50,14 @@ int sendAcknowledged(const char* topic, T& sample, const std::string& what, msg:
               << " s (is the service running on domain " << node.domain() << "?)" << std::endl;
     return 3;
   }
+  // Volatile: a reader that matches after the write never gets the command (a stop the drive got but the planner
+  // did not). Discovery of the other readers finishes within moments of the first: wait until the count settles.
+  for (int n = writer->matched(); secs() < w.match_timeout;) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(250));
+    const int now = writer->matched();
+    if (now == n) break;
+    n = now;
+  }
   if (!w.answer) {
     if (!writer->write(sample)) {
       std::cerr << "rotamag: DDS refused the " << what << std::endl;

@@ -57,9 +57,6 @@ CliResult runCli(const std::string& scratch, const std::vector<std::string>& arg
   return r;
 }
 
-double seconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 bool contains(const std::string& s, const std::string& needle) { return s.find(needle) != std::string::npos; }
 
@@ -99,7 +96,7 @@ TEST(OperatorAck, VelocityRejectedAboveMaxSpeedAcceptedBelow) {
   const CliResult none = runCli(s.scratch(), {"velocity", "0", "0", "0", "--wait", "1"}, tick);
   EXPECT_EQ(none.rc, 3) << none.output;  // nobody reads velocity commands
   // A reader that never answers (a monitor: `rotamag echo` of the topic): the command is read, nobody decides.
-  ServiceProcess echo("echo", {binDir() + "/rotamag", "echo", dds::topic::kVelocityCommand, "--timeout", "120"},
+  ServiceProcess echo("echo", {binDir() + "/rotamag", "echo", std::string(rotamag::dds::topic::kVelocityCommand), "--timeout", "120"},
                       ddsEnvironment(), s.scratch() + "/echo.log");
   const CliResult mute = runCli(s.scratch(), {"velocity", "0", "0", "0", "--wait", "30", "--timeout", "1"}, tick);
   EXPECT_EQ(mute.rc, 5) << mute.output;
@@ -123,7 +120,7 @@ TEST(OperatorAck, GoalPathAndCancelAnsweredByThePlanner) {
   EXPECT_TRUE(contains(nopath.output, "rejected: no localized pose")) << nopath.output;
 
   // The localization's poses, from ground truth, every 20 ms of model time while the CLI runs.
-  auto poses = s.node().makeWriter<msg::DevicePosePubSubType>(dds::topic::kDevicePose, "stream");
+  auto poses = s.node().makeWriter<msg::DevicePosePubSubType>(rotamag::dds::topic::kDevicePose, "stream");
   auto tickWithPoses = [&] {
     if (auto t = s.latestTruth()) {
       msg::DevicePose p;

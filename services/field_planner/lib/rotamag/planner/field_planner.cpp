@@ -168,7 +168,8 @@ void FieldPlanner::step(int64_t now_ns, PlannerSink& sink) {
 
 void FieldPlanner::stepDevice(const std::string& id, Device& d, int64_t now_ns, bool tick, PlannerSink& sink) {
   VelocityPlanner& planner = d.planner;
-  const bool was_active = planner.output().active;
+  // Activity as last reported: a cancel or stop between steps (an operator command) is reported on this step.
+  const bool was_active = d.reported_active;
   const double dt = std::max<int64_t>(0, now_ns - d.last_step_ns) * 1e-9;
   d.last_step_ns = now_ns;
   Vec3 position_error = Vec3::Zero();
@@ -230,6 +231,7 @@ void FieldPlanner::stepDevice(const std::string& id, Device& d, int64_t now_ns, 
     st.output = out;
     sink.status(st);
   }
+  d.reported_active = out->active;
   if (id != config_.active_device) return;
   if (out->active) {
     PlannerSetpoint sp;

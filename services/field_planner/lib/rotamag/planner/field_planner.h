@@ -106,6 +106,7 @@ class FieldPlanner {
     bool position_mode = false;
     bool hold_last = true;        // of the current goal: false = stop commanding motion once arrived
     int64_t last_step_ns = 0;     // dt of the next step
+    bool reported_active = false; // activity in the last status (a change is reported at once)
     double lease_timeout = 0;     // [s] of the velocity command in force (0 = none)
     int64_t lease_start_ns = 0;   // when it arrived
   };
