@@ -258,16 +258,24 @@ TEST(OperatorAck, TeleopMovesTheSwimmerAndReleaseOrKillStopsIt) {
   // Release (recording 12 s): zero at once, then the lease.
   const double released = waitFor("the release's zero", 10, [&] { return requested() == 0.0; });
   const double off = waitFor("coils at zero after the release", 5, coilsOff);
-  const Vec3 at_off = positionNow(s);
   std::printf("teleop released: coils at zero %.3f s after the zero command (lease %.1f s)\n", off - released, lease);
+  // Lease, then the planner's next tick (20 ms) and the drive's ramp to zero (0.05 T/s: 8 mT in 0.16 s).
   EXPECT_GT(off - released, lease - 0.05);
   EXPECT_LT(off - released, lease + 0.5);
-  s.advance(2);
-  const Vec3 moved = positionNow(s) - at_off;
-  std::printf("teleop released: moved [%.2f %.2f %.2f] um in the 2 s after the coils reached zero\n",
-              moved.x() * 1e6, moved.y() * 1e6, moved.z() * 1e6);
-  EXPECT_LT(std::abs(moved.x()), 0.1 * speed * 2) << "still driven along +x";
-  EXPECT_GE(healthCounter(s, "field-planner", "velocity_timeouts"), 1u);
+  // No longer driven: the field is off, the swimmer sinks freely (d11 W of the planner's model) and its horizontal
+  // motion is only what sinking gives through the helix's axial-lateral coupling (~10 % of the descent speed,
+  // docs/physics.md), far below the commanded speed.
+  s.advance(0.2);
+  const Vec3 v_off = fitVelocity(s.record(2));
+  std::printf("teleop released: then [%.4f %.4f %.4f] mm/s (free sinking %.4f mm/s)\n", v_off.x() * 1e3,
+              v_off.y() * 1e3, v_off.z() * 1e3, s.plannerFreeSinkingSpeed() * 1e3);
+  EXPECT_NEAR(-v_off.z(), s.plannerFreeSinkingSpeed(), 0.15 * s.plannerFreeSinkingSpeed());
+  EXPECT_LT(v_off.head<2>().norm(), 0.25 * speed) << "still driven";
+  auto timeouts = [&](uint64_t n) {  // health comes at 1 Hz
+    return waitFor("the planner's velocity_timeouts count", 5,
+                   [&] { return healthCounter(s, "field-planner", "velocity_timeouts") >= n; });
+  };
+  timeouts(1);
 
   // Pressed again (recording 20 s), then SIGKILL: no zero from teleop, the lease alone stops the swimmer.
   waitFor("teleop's commands after the second press", 30, [&] { return requested() > 0.9 * speed; });
@@ -279,5 +287,5 @@ TEST(OperatorAck, TeleopMovesTheSwimmerAndReleaseOrKillStopsIt) {
   std::printf("teleop killed: coils at zero %.3f s after the kill (lease %.1f s)\n", off2 - killed, lease);
   EXPECT_GT(off2 - killed, lease - 0.1);
   EXPECT_LT(off2 - killed, lease + 0.5);
-  EXPECT_GE(healthCounter(s, "field-planner", "velocity_timeouts"), 2u);
+  timeouts(2);
 }
