@@ -104,7 +104,8 @@ TEST(OperatorAck, VelocityRejectedAboveMaxSpeedAcceptedBelow) {
 }
 
 // goal and path: rejected without a localized pose; with poses (here the test publishes the ground truth as the
-// localization would) a goal is accepted and the planner is in position mode; cancel is accepted and stops it.
+// localization would) a goal and a path are accepted and the planner is in position mode; cancel is accepted and
+// stops it; a goal for an unknown device is rejected.
 TEST(OperatorAck, GoalPathAndCancelAnsweredByThePlanner) {
   BenchStack s({"ack_goal"});
   s.waitReady();
@@ -149,6 +150,21 @@ TEST(OperatorAck, GoalPathAndCancelAnsweredByThePlanner) {
   EXPECT_TRUE(contains(cancel.output, "accepted (field-planner)")) << cancel.output;
   for (int k = 0; k < 10; ++k) tickWithPoses();
   EXPECT_NE(s.latestPlanner()->mode(), msg::PLANNER_POSITION);
+  // A path from where it is, 0.2 mm along +x: accepted, position mode again; cancelled.
+  const Vec3 p0 = positionNow(s);
+  const std::string here_path = s.scratch() + "/path_here.yaml";
+  {
+    std::ofstream f(here_path);
+    f.precision(9);
+    f << "waypoints:\n  - {position: [" << p0.x() << ", " << p0.y() << ", " << p0.z() << "], speed: 1.0e-4}\n"
+      << "  - {position: [" << p0.x() + 0.2e-3 << ", " << p0.y() << ", " << p0.z() << "], speed: 1.0e-4}\n";
+  }
+  const CliResult path = runCli(s.scratch(), {"path", here_path}, tickWithPoses);
+  EXPECT_EQ(path.rc, 0) << path.output << s.logs();
+  EXPECT_TRUE(contains(path.output, "accepted (field-planner)")) << path.output;
+  for (int k = 0; k < 10; ++k) tickWithPoses();
+  EXPECT_EQ(s.latestPlanner()->mode(), msg::PLANNER_POSITION);
+  EXPECT_EQ(runCli(s.scratch(), {"cancel"}, tickWithPoses).rc, 0);
   const CliResult unknown = runCli(s.scratch(), {"goal", "0", "0", "0", "--device", "nobody"}, tickWithPoses);
   EXPECT_EQ(unknown.rc, 4);
   EXPECT_TRUE(contains(unknown.output, "rejected: unknown device 'nobody'")) << unknown.output;
@@ -178,7 +194,8 @@ TEST(OperatorAck, StopAndEnableAnsweredByTheCoilDrive) {
 }
 
 // The magnet rig's services alone (wall clock, no plant): the motor drive answers stop and enable, the magnet
-// planner answers magnet tasks (one for another device is rejected with the reason) and cancels.
+// planner answers magnet tasks (one for another device is rejected with the reason, a valid one accepted) and
+// cancels.
 TEST(OperatorAck, MotorDriveAndMagnetPlannerAnswer) {
   const std::string scratch = scratchDir("ack_magnet");
   auto env = ddsEnvironment();
@@ -204,6 +221,12 @@ TEST(OperatorAck, MotorDriveAndMagnetPlannerAnswer) {
   const CliResult bad = runCli(scratch, {"magnet", "task", task, "--wait", "20"}, idle);
   EXPECT_EQ(bad.rc, 4) << bad.output << planner.logTail();
   EXPECT_TRUE(contains(bad.output, "rejected: device 'other' is not the active device 'sphere1'")) << bad.output;
+  const std::string good = scratch + "/task_good.yaml";
+  std::ofstream(good) << "device_id: sphere1\nplacement: relative\noffset: [0, 0, -0.15]\ndirection: [1, 0, 0]\n"
+                         "spin_rate: 0.25\n";
+  const CliResult ok = runCli(scratch, {"magnet", "task", good, "--wait", "20"}, idle);
+  EXPECT_EQ(ok.rc, 0) << ok.output << planner.logTail();
+  EXPECT_TRUE(contains(ok.output, "accepted (field-planner)")) << ok.output;
   const CliResult cancel = runCli(scratch, {"magnet", "cancel", "--wait", "20"}, idle);
   EXPECT_EQ(cancel.rc, 0) << cancel.output << planner.logTail();
   EXPECT_TRUE(contains(cancel.output, "accepted (field-planner)")) << cancel.output;

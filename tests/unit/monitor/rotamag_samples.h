@@ -20,6 +20,7 @@
 #include "rotamag/msg/devicePubSubTypes.h"
 #include "rotamag/msg/healthPubSubTypes.h"
 #include "rotamag/msg/magnetPubSubTypes.h"
+#include "rotamag/msg/operatorPubSubTypes.h"
 
 namespace rotamag::testing::samples {
 
@@ -158,6 +159,7 @@ inline json fill(msg::DriveControl& s, Gen& g) {
   j["header"] = header(s.header(), g);
   ROTAMAG_F(s, j, enable, true);
   ROTAMAG_F(s, j, reason, g.s(64));  // 4-byte aligned right after a boolean
+  ROTAMAG_F(s, j, command_id, g.u64());  // 8-byte aligned after a string
   return j;
 }
 inline json fill(msg::CoilCommand& s, Gen& g) {
@@ -210,6 +212,8 @@ inline json fill(msg::VelocityCommand& s, Gen& g) {
   j["header"] = header(s.header(), g);
   ROTAMAG_F(s, j, device_id, g.s(32));
   j["velocity"] = vec3(s.velocity(), g);
+  ROTAMAG_F(s, j, command_id, g.u64());
+  ROTAMAG_F(s, j, timeout, g.d());
   return j;
 }
 inline json fill(msg::PositionGoal& s, Gen& g) {
@@ -227,6 +231,7 @@ inline json fill(msg::PositionGoal& s, Gen& g) {
   }
   ROTAMAG_F(s, j, tolerance, g.d());
   ROTAMAG_F(s, j, hold_last, true);
+  ROTAMAG_F(s, j, command_id, g.u64());  // 8-byte aligned right after a boolean
   return j;
 }
 inline json fill(msg::PlannerStatus& s, Gen& g) {
@@ -335,6 +340,18 @@ inline json fill(msg::MagnetTask& s, Gen& g) {
   ROTAMAG_F(s, j, allow_step_out, true);
   ROTAMAG_F(s, j, duration, g.d());
   ROTAMAG_F(s, j, enable, true);
+  ROTAMAG_F(s, j, command_id, g.u64());  // 8-byte aligned right after a boolean
+  return j;
+}
+inline json fill(msg::OperatorAck& s, Gen& g) {
+  json j;
+  j["header"] = header(s.header(), g);
+  ROTAMAG_F(s, j, command_id, g.u64());
+  ROTAMAG_F(s, j, command, g.s(32));
+  ROTAMAG_F(s, j, responder, g.s(48));
+  ROTAMAG_E(s, j, role, RESPONDER_DRIVE);
+  ROTAMAG_F(s, j, accepted, true);
+  ROTAMAG_F(s, j, reason, g.s(256));  // 4-byte aligned right after a boolean
   return j;
 }
 inline json fill(msg::MagnetPlannerStatus& s, Gen& g) {
@@ -446,6 +463,7 @@ void forEachTopicType(F&& f) {
   f.template operator()<msg::MagnetCommandPubSubType>("MagnetCommand");
   f.template operator()<msg::MagnetStatePubSubType>("MagnetState");
   f.template operator()<msg::MagnetDriveStatusPubSubType>("MagnetDriveStatus");
+  f.template operator()<msg::OperatorAckPubSubType>("OperatorAck");
 }
 
 }  // namespace rotamag::testing::samples

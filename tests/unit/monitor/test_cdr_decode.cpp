@@ -94,7 +94,7 @@ struct DecodeEveryType {
 TEST(CdrDecode, EveryTopicTypeDecodesToTheFieldsItWasFilledWith) {
   DecodeEveryType v;
   s::forEachTopicType(v);
-  EXPECT_EQ(v.checked, 21);
+  EXPECT_EQ(v.checked, 22);
 }
 
 TEST(CdrDecode, MembersComeInIdlOrder) {

@@ -21,9 +21,10 @@ constexpr int64_t kMs = 1000000;
 
 struct Sink : PlannerSink {
   std::vector<PlannerSetpoint> setpoints;
+  std::vector<PlannerMode> modes;
   std::vector<std::string> counts, errors, infos;
   void setpoint(const PlannerSetpoint& sp) override { setpoints.push_back(sp); }
-  void status(const PlannerStatusReport&) override {}
+  void status(const PlannerStatusReport& st) override { modes.push_back(st.mode); }
   void count(const char* c) override { counts.emplace_back(c); }
   void error(const std::string& m) override { errors.push_back(m); }
   void info(const std::string& m) override { infos.push_back(m); }
@@ -148,4 +149,24 @@ TEST(PlannerAnswers, MagnetTaskRejectionCarriesTheReason) {
   EXPECT_TRUE(p.task(t, 0, sink).accepted);
   t.device_id = "other";
   EXPECT_NE(p.task(t, 0, sink).reason.find("not the active device"), std::string::npos);
+}
+
+// An accepted cancel between two steps (the operator's, from the DDS callback) is on the next status: the
+// operator's `rotamag status` must not keep showing the old mode after "accepted".
+TEST(PlannerAnswers, CancelBetweenStepsIsReportedOnTheNextStatus) {
+  const PlannerConfig cfg = shipped();
+  FieldPlanner p(cfg, 0);
+  Sink sink;
+  const std::string& id = cfg.active_device;
+  ASSERT_TRUE(p.velocityCommand(id, Vec3(0.1e-3, 0, 0), sink).accepted);
+  for (int k = 0; k < 5; ++k) p.step(p.nextTickNs(), sink);
+  ASSERT_FALSE(sink.modes.empty());
+  EXPECT_EQ(sink.modes.back(), PlannerMode::kVelocity);
+  ASSERT_TRUE(p.goal(id, {}, 0, true, p.nextTickNs(), sink).accepted);  // cancel
+  const std::size_t before = sink.modes.size();
+  p.step(p.nextTickNs(), sink);
+  ASSERT_EQ(sink.modes.size(), before + 1);
+  EXPECT_EQ(sink.modes.back(), PlannerMode::kStopped);
+  p.step(p.nextTickNs(), sink);
+  EXPECT_EQ(sink.modes.size(), before + 1);  // inactive: no status at the rate
 }
