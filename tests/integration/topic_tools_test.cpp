@@ -131,7 +131,7 @@ TEST(TopicTools, EchoPrintsEveryTypeFieldByField) {
   rotamag::dds::Node node("topic-tools-publisher");
   PublishEveryType pub{node, {}, {}};
   s::forEachTopicType(pub);
-  ASSERT_EQ(pub.expected.size(), 21u);
+  ASSERT_EQ(pub.expected.size(), 22u);
   for (const auto& [name, expected] : pub.expected) {
     SCOPED_TRACE(name);
     const bool yaml = name == "MagnetTask";  // one type through --yaml too (checked below), the rest JSON
