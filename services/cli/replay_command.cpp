@@ -21,6 +21,7 @@
 #include "record_types.h"
 #include "replay_rules.h"
 #include "rotamag/dds/node.h"
+#include "rotamag/dds/topic_ownership.h"
 #include "rotamag/dds/topic_timing.h"
 #include "rotamag/record/mcap_reader.h"
 
@@ -91,6 +92,9 @@ class ReplayParticipant {
       qos.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
       qos.liveliness().lease_duration = durationOf(timing.liveliness_lease);
     }
+    // Exclusive topics (setpoints: rotamag/dds/topic_ownership.h) match only exclusive writers; strength 0, so a
+    // live planner on the same domain outranks the replay.
+    if (rotamag::dds::exclusiveOwnership(c.topic)) qos.ownership().kind = fdds::EXCLUSIVE_OWNERSHIP_QOS;
     qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
     qos.data_sharing().off();
     c.writer = publisher_->create_datawriter(c.dds_topic, qos, nullptr, fdds::StatusMask::none());
