@@ -12,9 +12,10 @@ PACKAGES=(
   libcomedi-dev
   python3 iproute2 procps
 )
-# Test-only tools (deploy/test.sh): docker-compose validates the bench's compose files (no engine needed).
+# Test-only tools (deploy/test.sh): docker-compose validates the bench's compose files (no engine needed); tshark
+# decodes the RTPS of the multi-host test's capture (its debconf question answered below: no setuid dumpcap).
 # deploy/Dockerfile passes --no-test-tools: the image builds and runs rotamag, it runs no tests.
-TEST_TOOLS=(docker-compose)
+TEST_TOOLS=(docker-compose tshark)
 case "${1:-}" in
   "") PACKAGES+=("${TEST_TOOLS[@]}") ;;
   --no-test-tools) ;;
@@ -37,6 +38,10 @@ echo "[setup] installing: ${missing[*]}"
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
+# tshark's wireshark-common asks whether non-root users may capture; answer no, without a prompt.
+if printf '%s\n' "${missing[@]}" | grep -qx tshark; then
+  echo "wireshark-common wireshark-common/install-setuid boolean false" | $SUDO debconf-set-selections
+fi
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 echo "[setup] done"

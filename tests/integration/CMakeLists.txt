@@ -1,5 +1,6 @@
 # Multi-process integration tests: real service executables on a per-test DDS domain.
-add_library(rotamag_test_support STATIC support/service_process.cpp support/bench_stack.cpp support/magnet_stack.cpp)
+add_library(rotamag_test_support STATIC support/service_process.cpp support/bench_stack.cpp support/magnet_stack.cpp
+            support/lab_network.cpp support/packet_capture.cpp)
 target_include_directories(rotamag_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rotamag_test_support PUBLIC rotamag_dds rotamag_cli_lib rotamag_planner yaml-cpp)
 target_compile_definitions(rotamag_test_support PUBLIC
@@ -166,5 +167,19 @@ if(TARGET rotamag-localization)
   foreach(t FaultMatrix.PlannerKilledDuringHover FaultMatrix.DriveKilledDuringHover)
     rotamag_integration_test(integration_fault_matrix ${t})
     set_tests_properties(integration_fault_matrix.${t} PROPERTIES RESOURCE_LOCK stack)
+  endforeach()
+endif()
+
+# Multi-host (issue 11 "Deployment", docs/dds.md "Lab network"): the closed loop over three network namespaces (rig,
+# vision, operator) joined by a bridge, lab profile and discovery server; captures prove nothing leaves the subnet
+# and tshark finds the run's topics and types. Needs root (skips otherwise) and tshark (deploy/setup.sh).
+if(TARGET rotamag-localization)
+  add_executable(integration_multihost multihost_test.cpp)
+  target_link_libraries(integration_multihost PRIVATE rotamag_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
+  add_dependencies(integration_multihost rotamag rotamag-plant-sim rotamag-coil-drive rotamag-field-planner
+                   rotamag-localization)
+  foreach(t MultiHost.LabProfileHoverAcrossThreeHosts MultiHost.DiscoveryServerHoverAcrossThreeHosts)
+    rotamag_integration_test(integration_multihost ${t})
+    set_tests_properties(integration_multihost.${t} PROPERTIES RESOURCE_LOCK stack TIMEOUT 900)
   endforeach()
 endif()

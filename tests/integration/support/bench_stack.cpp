@@ -153,18 +153,18 @@ BenchStack::BenchStack(StackOptions options) : opt_(std::move(options)) {
   // same two cores, that, not the code, decided the hover tests (docs/decisions.md "Tests").
   argv_["drive"] = {bin + "/rotamag-coil-drive", "--config", drive_yaml, "--coils", (config_dir / "coils.yaml").string(),
                     "--realtime"};
-  plant_ = std::make_unique<ServiceProcess>("plant", plant_argv, env, scratch_ + "/plant.log");
-  drive_ = std::make_unique<ServiceProcess>("drive", argv_["drive"], env, scratch_ + "/drive.log");
   env_ = env;
+  plant_ = launch("plant", scratch_ + "/plant.log");
+  drive_ = launch("drive", scratch_ + "/drive.log");
   if (opt_.start_planner) startPlanner();
 
   if (opt_.start_localization) {
     argv_["localization"] = {bin + "/rotamag-localization", "--config", localization_yaml};
-    localization_ = std::make_unique<ServiceProcess>("localization", argv_["localization"], env,
-                                                     scratch_ + "/localization.log");
+    localization_ = launch("localization", scratch_ + "/localization.log");
   }
 
   for (const auto& [k, v] : env) setenv(k.c_str(), v.c_str(), 1);
+  for (const auto& [k, v] : opt_.service_env["test"]) setenv(k.c_str(), v.c_str(), 1);
   node_ = std::make_unique<dds::Node>("integration-test");
   clock_ = std::make_unique<dds::ServiceClock>(*node_);
   velocity_ = node_->makeWriter<msg::VelocityCommandPubSubType>(dds::topic::kVelocityCommand, "command");
@@ -228,7 +228,15 @@ void BenchStack::advance(double seconds) {
 
 void BenchStack::startPlanner() {
   argv_["planner"] = {binDir() + "/rotamag-field-planner", "--config", planner_yaml_};
-  planner_ = std::make_unique<ServiceProcess>("planner", argv_["planner"], env_, scratch_ + "/planner.log");
+  planner_ = launch("planner", scratch_ + "/planner.log");
+}
+
+std::unique_ptr<ServiceProcess> BenchStack::launch(const std::string& name, const std::string& log) {
+  std::vector<std::string> argv = opt_.service_prefix[name];
+  argv.insert(argv.end(), argv_[name].begin(), argv_[name].end());
+  std::map<std::string, std::string> env = env_;
+  for (const auto& [k, v] : opt_.service_env[name]) env[k] = v;
+  return std::make_unique<ServiceProcess>(name, argv, env, log);
 }
 
 ServiceProcess* BenchStack::service(const std::string& name) {
@@ -248,7 +256,7 @@ void BenchStack::restart(const std::string& name) {
   if (slot == nullptr || argv_.count(name) == 0) throw std::invalid_argument("BenchStack: cannot restart '" + name + "'");
   if (*slot) (*slot)->stop();
   const std::string log = scratch_ + "/" + name + ".restart" + std::to_string(++restarts_) + ".log";
-  *slot = std::make_unique<ServiceProcess>(name, argv_[name], env_, log);
+  *slot = launch(name, log);
 }
 
 void BenchStack::runAxisResponseCalibration(double timeout_s) {

@@ -42,6 +42,11 @@ struct StackOptions {
   // busy the machine is. ROTAMAG_TEST_CLOCK=wall runs every stack paced instead.
   bool sim_clock = defaultSimClock();
   static bool defaultSimClock();
+  // Multi-host runs (tests/integration/multihost_test.cpp): per service ("plant", "drive", "planner",
+  // "localization") a command prefix (e.g. ip netns exec rig) and environment entries over the stack's own; the key
+  // "test" applies its environment to this process's node.
+  std::map<std::string, std::vector<std::string>> service_prefix;
+  std::map<std::string, std::map<std::string, std::string>> service_env;
 };
 
 struct TimedPosition {
@@ -112,6 +117,8 @@ class BenchStack {
   void runAxisResponseCalibration(double timeout_s);  // on this stack: its calibration file gains axis_response
   std::unique_ptr<ServiceProcess> plant_, drive_, planner_, localization_;
   std::map<std::string, std::vector<std::string>> argv_;  // of each service, for restart()
+  // A service's process with its prefix and environment (StackOptions::service_prefix / service_env).
+  std::unique_ptr<ServiceProcess> launch(const std::string& name, const std::string& log);
   int restarts_ = 0;
   std::unique_ptr<dds::Writer<msg::PositionGoal>> goal_;
   std::unique_ptr<dds::Reader<msg::DevicePose>> pose_;
