@@ -1,11 +1,11 @@
 # Operator CLI `rotamag`. DDS-free pieces live in rotamag_cli_lib (unit-tested).
 add_library(rotamag_cli_lib STATIC solve_commands.cpp calibrate_swimmer.cpp axis_response.cpp model_calibration.cpp waypoints_file.cpp
             json_fields.cpp magnet_solve.cpp dipole_calibration.cpp magnet_task_file.cpp
-            stepout_solve.cpp topic_rate.cpp yaml_from_json.cpp)
+            stepout_solve.cpp topic_rate.cpp yaml_from_json.cpp stats_samples.cpp)
 target_include_directories(rotamag_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rotamag_cli_lib PUBLIC rotamag_core rotamag_config nlohmann_json::nlohmann_json yaml-cpp)
 
 add_executable(rotamag main.cpp dds_experiment.cpp monitor_commands.cpp dds_introspect.cpp raw_sample_type.cpp
-               raw_topic_reader.cpp topic_echo.cpp topic_hz.cpp topic_list.cpp)
+               raw_topic_reader.cpp topic_echo.cpp topic_hz.cpp topic_list.cpp stats_command.cpp)
 target_link_libraries(rotamag PRIVATE rotamag_cli_lib rotamag_dds rotamag_camera CLI11::CLI11 spdlog::spdlog)
 set_target_properties(rotamag PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -22,6 +22,7 @@
 #include "magnet_solve.h"
 #include "model_calibration.h"
 #include "monitor_commands.h"
+#include "stats_command.h"
 #include "rotamag/config/coil_config.h"
 #include "rotamag/dds/msg_convert.h"
 #include "rotamag/dds/node.h"
@@ -295,10 +296,12 @@ int run(int argc, char** argv) {
   cal_camera->add_option("--out", camera_out, "camera YAML to write (camera id = file name)")->required();
 
   cli::MonitorCommands monitor(app);  // topics, echo, hz (docs/cli.md "Monitoring")
+  cli::StatsCommand stats(app);       // Fast DDS statistics (docs/cli.md "stats")
   CLI11_PARSE(app, argc, argv);
 
   try {
     if (auto rc = monitor.run()) return *rc;
+    if (auto rc = stats.run()) return *rc;
     if (*solve_hv) return runSolve("helical-velocity", solveHelicalVelocityJson);
     if (*solve_sr) return runSolve("swimmer-resistance", solveSwimmerResistanceJson);
     for (const auto& [sub, calc] : solve_magnet)

@@ -173,13 +173,27 @@ endif()
 # Multi-host (issue 11 "Deployment", docs/dds.md "Lab network"): the closed loop over three network namespaces (rig,
 # vision, operator) joined by a bridge, lab profile and discovery server; captures prove nothing leaves the subnet
 # and tshark finds the run's topics and types. Needs root (skips otherwise) and tshark (deploy/setup.sh).
+# The stock `fastdds discovery` server needs rotamag's TypeObjects registered (support/typeobject_preload.cpp).
+add_library(rotamag_typeobject_preload SHARED support/typeobject_preload.cpp)
+target_link_libraries(rotamag_typeobject_preload PRIVATE rotamag_idl)
+set_target_properties(rotamag_typeobject_preload PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 if(TARGET rotamag-localization)
   add_executable(integration_multihost multihost_test.cpp)
+  target_compile_definitions(integration_multihost PRIVATE
+    ROTAMAG_TYPEOBJECT_PRELOAD="$<TARGET_FILE:rotamag_typeobject_preload>")
   target_link_libraries(integration_multihost PRIVATE rotamag_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
-  add_dependencies(integration_multihost rotamag rotamag-plant-sim rotamag-coil-drive rotamag-field-planner
+  add_dependencies(integration_multihost rotamag_typeobject_preload rotamag rotamag-plant-sim rotamag-coil-drive rotamag-field-planner
                    rotamag-localization)
   foreach(t MultiHost.LabProfileHoverAcrossThreeHosts MultiHost.DiscoveryServerHoverAcrossThreeHosts)
     rotamag_integration_test(integration_multihost ${t})
     set_tests_properties(integration_multihost.${t} PROPERTIES RESOURCE_LOCK stack TIMEOUT 900)
   endforeach()
 endif()
+
+# `rotamag stats` (issue 11 "Monitoring"): Fast DDS statistics of a known 50 Hz publisher.
+add_executable(integration_stats stats_test.cpp)
+target_link_libraries(integration_stats PRIVATE rotamag_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
+add_dependencies(integration_stats rotamag)
+foreach(t Stats.ReportsAKnownPublisher Stats.NoStatisticsSaysHowToEnableThem)
+  rotamag_integration_test(integration_stats ${t})
+endforeach()

@@ -112,7 +112,9 @@ void runThreeHosts(Discovery discovery, const std::string& name, int subnet) {
   if (discovery == Discovery::kDiscoveryServer) {
     std::vector<std::string> argv = net.exec("operator");
     argv.insert(argv.end(), {"/usr/bin/fastdds", "discovery", "-i", "0", "-l", server_ip, "-p", "11811"});
-    server = std::make_unique<ServiceProcess>("discovery-server", argv, std::map<std::string, std::string>{},
+    // Without rotamag's TypeObjects the stock server crashes on the first Health writer (typeobject_preload.cpp).
+    server = std::make_unique<ServiceProcess>("discovery-server", argv,
+                                              std::map<std::string, std::string>{{"LD_PRELOAD", ROTAMAG_TYPEOBJECT_PRELOAD}},
                                               scratch + "/discovery_server.log");
   }
 
@@ -157,6 +159,7 @@ void runThreeHosts(Discovery discovery, const std::string& name, int subnet) {
     duration = hold.back().t - hold.front().t;
   }
   if (server) {
+    EXPECT_TRUE(server->running()) << "the discovery server died:\n" << server->logTail();
     ::kill(-server->pid(), SIGINT);  // `fastdds discovery` (python) and its fast-discovery-server child
     server->stop();
   }
@@ -169,8 +172,8 @@ void runThreeHosts(Discovery discovery, const std::string& name, int subnet) {
 
   // ---- Nothing leaves the lab subnet.
   const auto frames = tsharkFields(headers.file(), "", {"ip.src", "ip.dst", "arp.src.proto_ipv4", "arp.dst.proto_ipv4",
-                                                        "eth.type", "frame.len"});
-  size_t ip_frames = 0, foreign = 0;
+                                                        "eth.type", "frame.len", "udp.dstport"});
+  size_t ip_frames = 0, foreign = 0, multicast = 0, to_server = 0;
   double rig_to_vision_bytes = 0;
   std::string first_foreign;
   for (const auto& f : frames) {
@@ -181,6 +184,8 @@ void runThreeHosts(Discovery discovery, const std::string& name, int subnet) {
       // Unicast inside the subnet; the SPDP group (TTL 1); link-local multicast (IGMP reports of that group).
       inside = net.inSubnet(f[0]) && (net.inSubnet(dst) || dst == "239.255.0.1" || dst.rfind("224.0.0.", 0) == 0);
       if (f[0] == net.ip("rig") && dst == net.ip("vision")) rig_to_vision_bytes += std::atof(f[5].c_str());
+      if (dst == "239.255.0.1") ++multicast;
+      if (dst == server_ip && f[6] == "11811") ++to_server;
     } else if (!f[2].empty()) {
       inside = net.inSubnet(f[2]) && net.inSubnet(f[3]);
     }
@@ -189,6 +194,14 @@ void runThreeHosts(Discovery discovery, const std::string& name, int subnet) {
   std::printf("[%s] capture on the host links: %zu frames (%zu IPv4), %zu outside the lab subnet; rig -> vision %.1f MB\n",
               name.c_str(), frames.size(), ip_frames, foreign, rig_to_vision_bytes / 2 / 1e6);
   EXPECT_GT(ip_frames, 1000u);
+  std::printf("[%s] SPDP multicast frames: %zu; frames to the discovery server %s:11811: %zu\n", name.c_str(), multicast,
+              server_ip.c_str(), to_server);
+  if (discovery == Discovery::kDiscoveryServer) {
+    EXPECT_EQ(multicast, 0u) << "discovery-server clients must not use multicast";
+    EXPECT_GT(to_server, 10u) << "the clients did not talk to the server";
+  } else {
+    EXPECT_GT(multicast, 10u) << "the lab profile discovers by SPDP multicast";
+  }
   EXPECT_EQ(foreign, 0u) << "first: " << first_foreign;
   const auto escaped = tsharkFields(outside.file(), "", {"ip.src", "ip.dst", "udp.dstport"});
   EXPECT_TRUE(escaped.empty()) << escaped.size() << " packets of domain ports " << port_lo << "-" << port_hi
@@ -205,7 +218,9 @@ void runThreeHosts(Discovery discovery, const std::string& name, int subnet) {
   bool truth_payload = false;
   const std::string swimmer = hex("swimmer1");
   for (const auto& r : rtps) {
-    for (const auto& g : split(r[2], ',')) host_ids[r[0]].insert(g.substr(0, 8));
+    // The discovery server's prefix is fixed by its id ("DS\0_EPROSIMA" for -i 0), not derived from a host id.
+    for (const auto& g : split(r[2], ','))
+      if (g.rfind("4453005f", 0) != 0) host_ids[r[0]].insert(g.substr(0, 8));
     for (const auto& t : split(r[3], ',')) wire_topics.insert(t);
     for (const auto& t : split(r[4], ',')) wire_types.insert(t);
     const std::string& info = r[5];

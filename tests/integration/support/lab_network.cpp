@@ -5,6 +5,9 @@
 #include <unistd.h>
 
 #include <array>
+#include <csignal>
+#include <regex>
+#include <sstream>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
@@ -29,12 +32,22 @@ std::string shellOutput(const std::string& cmd, int* status) {
 }
 
 LabNetwork::LabNetwork(std::vector<std::string> hosts, int subnet) : hosts_(std::move(hosts)) {
-  // Interface names are at most 15 characters: "rm<pid>b" for the bridge, "rm<pid>h<i>" / "rm<pid>n<i>" for veths.
-  tag_ = "rm" + std::to_string(getpid() % 100000);
+  // Interface names are at most 15 characters: "rm<pid>b" for the bridge, "rm<pid>h<i>" / "rm<pid>n<i>" for veths
+  // (pid <= 4194304: 11 characters).
+  tag_ = "rm" + std::to_string(getpid());
   bridge_ = tag_ + "b";
   prefix_ = "10.231." + std::to_string(subnet) + ".";
-  for (size_t i = 0; i < hosts_.size(); ++i) shellQuiet("ip netns del " + netns(hosts_[i]));
-  shellQuiet("ip link del " + bridge_);
+  // Namespaces and bridges of a run that was killed (SIGKILL, ctest timeout: no destructor ran), recognised by
+  // the name "rm<pid>_<host>" / "rm<pid>b" of a process that is gone, and ours of an earlier run of this PID.
+  std::istringstream listed(shellOutput("ip netns list 2>/dev/null; ip -o link show type bridge 2>/dev/null"));
+  static const std::regex stale("^(?:\\d+: )?(rm(\\d+)(?:_[a-z]+|b))[ :@]");
+  for (std::string line; std::getline(listed, line);) {
+    std::smatch m;
+    if (!std::regex_search(line, m, stale)) continue;
+    const pid_t owner = static_cast<pid_t>(std::stol(m[2].str()));
+    if (owner != getpid() && ::kill(owner, 0) == 0) continue;  // a live run's
+    shellQuiet((m[1].str().back() == 'b' ? "ip link del " : "ip netns del ") + m[1].str());
+  }
   // No multicast snooping: without an IGMP querier on the segment a snooping bridge may stop forwarding the SPDP
   // group once its timers run out; a lab switch without snooping floods it, as here.
   if (!run("ip link add " + bridge_ + " type bridge mcast_snooping 0") ||

@@ -120,6 +120,34 @@ std::string participantProfile() {
   return "rotamag.participant";
 }
 
+namespace {
+// Fast DDS statistics on demand (docs/dds.md "Statistics"): ROTAMAG_DDS_STATISTICS=1 turns on the statistics
+// DataWriters `rotamag stats` reads; a ';'-list of Fast DDS aliases (HISTORY_LATENCY_TOPIC, ...) chooses others.
+// Unset, empty or 0: none (the default; each enabled topic costs a write per sample sent or received).
+std::string statisticsTopics() {
+  static const std::set<std::string> known = {
+      "HISTORY_LATENCY_TOPIC", "NETWORK_LATENCY_TOPIC", "PUBLICATION_THROUGHPUT_TOPIC", "SUBSCRIPTION_THROUGHPUT_TOPIC",
+      "RTPS_SENT_TOPIC", "RTPS_LOST_TOPIC", "RESENT_DATAS_TOPIC", "HEARTBEAT_COUNT_TOPIC", "ACKNACK_COUNT_TOPIC",
+      "NACKFRAG_COUNT_TOPIC", "GAP_COUNT_TOPIC", "DATA_COUNT_TOPIC", "PDP_PACKETS_TOPIC", "EDP_PACKETS_TOPIC",
+      "DISCOVERY_TOPIC", "SAMPLE_DATAS_TOPIC", "PHYSICAL_DATA_TOPIC"};
+  const char* v = envOrNull("ROTAMAG_DDS_STATISTICS");
+  if (v == nullptr || std::string(v).empty() || std::string(v) == "0") return "";
+  if (std::string(v) == "1")
+    return "HISTORY_LATENCY_TOPIC;PUBLICATION_THROUGHPUT_TOPIC;SUBSCRIPTION_THROUGHPUT_TOPIC;DATA_COUNT_TOPIC;"
+           "RESENT_DATAS_TOPIC;GAP_COUNT_TOPIC";
+  std::string list(v);
+  for (size_t start = 0; start <= list.size();) {
+    const size_t end = std::min(list.find(';', start), list.size());
+    const std::string alias = list.substr(start, end - start);
+    if (!alias.empty() && known.count(alias) == 0)
+      throw std::runtime_error("ROTAMAG_DDS_STATISTICS: unknown Fast DDS statistics topic '" + alias +
+                               "' (expected 1, 0 or a ';'-list of aliases such as HISTORY_LATENCY_TOPIC)");
+    start = end + 1;
+  }
+  return list;
+}
+}  // namespace
+
 // ---------------------------------------------------------------- Node
 
 struct Node::Impl {
@@ -193,6 +221,8 @@ Node::Node(const std::string& service_name) : impl_(std::make_unique<Impl>()), s
   qos.name(service_);
   // TypeLookup server: answers `rotamag echo`/`hz` for the types nested in a topic type (docs/dds.md "Type lookup").
   qos.wire_protocol().builtin.typelookup_config.use_server = true;
+  const std::string statistics = statisticsTopics();
+  if (!statistics.empty()) qos.properties().properties().emplace_back("fastdds.statistics", statistics);
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_), qos, nullptr,
                                              fdds::StatusMask::none());
   if (participant_ == nullptr) {
