@@ -93,6 +93,7 @@ TEST(Stats, ReportsAKnownPublisher) {
   EXPECT_EQ(t["topic"], topic);
   ASSERT_TRUE(t["samples_per_s"].is_number()) << out;
   const double rate = t["samples_per_s"].get<double>(), pub = t["publication_bytes_per_s"].get<double>();
+  std::printf("stats --json: %s\n", t.dump().c_str());
   std::printf("stats: %s %.2f samples/s (writer: 50), publication %.0f B/s (%.1f B per sample; CDR size %u B), "
               "latency %s us\n",
               topic.c_str(), rate, pub, pub / rate, sample_bytes, t["latency_us"].dump().c_str());
