@@ -89,6 +89,14 @@ void runThreeHosts(Discovery discovery, const std::string& name, int subnet) {
   const std::string server_ip = net.ip("operator");
   for (const std::string h : {"rig", "vision", "operator"})
     std::ofstream(scratch + "/" + h + ".xml") << hostProfiles(net.ip(h), server_ip);
+  // The monitor on the operator host: a discovery-server CLIENT hears only of endpoints matching its own (the
+  // monitor has none), so monitoring tools use the same profile as SUPER_CLIENT, which the server tells everything
+  // (docs/dds.md "Discovery server").
+  {
+    std::string monitor = hostProfiles(net.ip("operator"), server_ip);
+    replaceAll(monitor, "<discoveryProtocol>CLIENT</discoveryProtocol>", "<discoveryProtocol>SUPER_CLIENT</discoveryProtocol>");
+    std::ofstream(scratch + "/monitor.xml") << monitor;
+  }
   const std::string profile =
       discovery == Discovery::kLabMulticast ? "rotamag.participant.lab" : "rotamag.participant.discovery_client";
 
@@ -137,7 +145,7 @@ void runThreeHosts(Discovery discovery, const std::string& name, int subnet) {
     s.waitReady(60.0);
     // The operator's view of the run: every topic and its types (`rotamag topics` on the operator host).
     {
-      const std::string cmd = "ROTAMAG_DDS_PROFILES=" + scratch + "/operator.xml ROTAMAG_DDS_PARTICIPANT_PROFILE=" +
+      const std::string cmd = "ROTAMAG_DDS_PROFILES=" + scratch + "/monitor.xml ROTAMAG_DDS_PARTICIPANT_PROFILE=" +
                               profile + " " + binDir() + "/rotamag topics --wait 3 --json 2>" + scratch + "/topics.err";
       const std::string out = shellOutput(cmd);
       ASSERT_NO_THROW(listed = nlohmann::json::parse(out)) << out << slurp(scratch + "/topics.err");
