@@ -4,7 +4,7 @@
 // The hosts share no memory transport: each namespace has its own addresses, so Fast DDS 2.9 gives each its own
 // GUID host id and never offers shared memory across them (proved below: every cross-host stream is on the wire).
 // Run with the shipped lab profile (SPDP multicast on the named interface) and with the shipped discovery-server
-// profile (`fastdds discovery` on the operator host). A capture on the host side of every link proves nothing
+// profile (`fastdds discovery` on the vision host). A capture on the host side of every link proves nothing
 // leaves the lab subnet, and tshark's RTPS dissector finds every topic and type name of the run in the discovery
 // traffic and user data on the wire (issue 11 "Wireshark").
 #include <unistd.h>
@@ -86,7 +86,10 @@ void runThreeHosts(Discovery discovery, const std::string& name, int subnet) {
   LabNetwork net({"rig", "vision", "operator"}, subnet);
   ASSERT_TRUE(net.ok()) << "cannot build the lab network: `" << net.error() << "` failed";
   const std::string scratch = scratchDir(name + "_net");
-  const std::string server_ip = net.ip("operator");
+  // The discovery server on the vision host: then every client's discovery data crosses a link on its way to it
+  // or from it (on the operator host, the planner's and the test's announcements would stay inside that host and
+  // out of the capture).
+  const std::string server_ip = net.ip("vision");
   for (const std::string h : {"rig", "vision", "operator"})
     std::ofstream(scratch + "/" + h + ".xml") << hostProfiles(net.ip(h), server_ip);
   // The monitor on the operator host: a discovery-server CLIENT hears only of endpoints matching its own (the
@@ -118,7 +121,7 @@ void runThreeHosts(Discovery discovery, const std::string& name, int subnet) {
 
   std::unique_ptr<ServiceProcess> server;
   if (discovery == Discovery::kDiscoveryServer) {
-    std::vector<std::string> argv = net.exec("operator");
+    std::vector<std::string> argv = net.exec("vision");
     argv.insert(argv.end(), {"/usr/bin/fastdds", "discovery", "-i", "0", "-l", server_ip, "-p", "11811"});
     // Without rotamag's TypeObjects the stock server crashes on the first Health writer (typeobject_preload.cpp).
     server = std::make_unique<ServiceProcess>("discovery-server", argv,
