@@ -84,8 +84,8 @@ void StatsAggregator::add(StatsKind kind, const StatsSample& s, double t) {
   };
   switch (kind) {
     case StatsKind::kHistoryLatency: latency_[s.guid].push_back(s.value); break;
-    case StatsKind::kPublicationThroughput: pub_[s.guid] = s.value; break;
-    case StatsKind::kSubscriptionThroughput: sub_[s.guid] = s.value; break;
+    case StatsKind::kPublicationThroughput: pub_[s.guid].push_back(s.value); break;
+    case StatsKind::kSubscriptionThroughput: sub_[s.guid].push_back(s.value); break;
     case StatsKind::kDataCount: count(data_); break;
     case StatsKind::kResentDatas: count(resent_); break;
     case StatsKind::kGapCount: count(gaps_); break;
@@ -104,8 +104,13 @@ std::vector<TopicStats> StatsAggregator::perTopic(const std::map<std::string, st
     t.topic = topicOf(guid);
     return t;
   };
-  for (const auto& [g, v] : pub_) at(g).publication_bytes_per_s += v, writers[topicOf(g)].insert(g);
-  for (const auto& [g, v] : sub_) at(g).subscription_bytes_per_s += v, readers[topicOf(g)].insert(g);
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  };
+  for (const auto& [g, v] : pub_) at(g).publication_bytes_per_s += median(v), writers[topicOf(g)].insert(g);
+  for (const auto& [g, v] : sub_) at(g).subscription_bytes_per_s += median(v), readers[topicOf(g)].insert(g);
   for (const auto& [g, c] : data_) {
     writers[topicOf(g)].insert(g);
     TopicStats& t = at(g);

@@ -33,14 +33,15 @@ struct StatsSample {
 std::optional<StatsSample> decodeStatsSample(StatsKind kind, const std::vector<uint8_t>& bytes);
 std::string guidFromBytes(const uint8_t* sixteen);
 
-// Per-topic figures over a window: the latest throughput per entity (Fast DDS publishes one figure per period),
-// latency over every report, and the rates of the cumulative counts (change between the first and the last report
-// of each writer over the time between them).
+// Per-topic figures over a window: the median throughput report per entity (Fast DDS 2.9 reports bytes over the time
+// since its previous send, so a burst after a scheduling stall gives one huge figure: measured 4.8 MB/s for a
+// 5.6 kB/s writer on a loaded machine), latency over every report, and the rates of the cumulative counts (change
+// between the first and the last report of each writer over the time between them).
 struct TopicStats {
   std::string topic;
   size_t writers = 0, readers = 0;          // entities that reported
-  double publication_bytes_per_s = 0;       // summed over writers
-  double subscription_bytes_per_s = 0;      // summed over readers
+  double publication_bytes_per_s = 0;       // median report per writer, summed over writers
+  double subscription_bytes_per_s = 0;      // median report per reader, summed over readers
   std::optional<double> samples_per_s;      // DATA sub-messages sent per second, summed over writers (DATA_COUNT)
   size_t latency_reports = 0;
   double latency_mean_us = 0, latency_max_us = 0;
@@ -61,7 +62,7 @@ class StatsAggregator {
     double c0 = 0, c1 = 0;
     size_t n = 0;
   };
-  std::map<std::string, double> pub_, sub_;           // latest B/s by entity
+  std::map<std::string, std::vector<double>> pub_, sub_;  // B/s reports by entity
   std::map<std::string, std::vector<double>> latency_; // ns by writer
   std::map<std::string, Count> data_, resent_, gaps_;  // by writer
 };

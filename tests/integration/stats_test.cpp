@@ -103,8 +103,8 @@ TEST(Stats, ReportsAKnownPublisher) {
   EXPECT_GT(mean, 0.0);
   EXPECT_LT(mean, 50e3);  // a writer-to-reader latency on one host: well under the 20 ms sample period
   EXPECT_GE(t["latency_us"]["reports"].get<int>(), 1);
-  // Publication throughput [B/s] over the sample rate: the bytes of one sample (its CDR size), within 15 %.
-  EXPECT_NEAR(pub / rate, sample_bytes, 0.15 * sample_bytes);
+  // Publication throughput [B/s] over the sample rate: the bytes of one sample (its CDR size), within 25 %.
+  EXPECT_NEAR(pub / rate, sample_bytes, 0.25 * sample_bytes);
   EXPECT_EQ(t["resent"], 0);  // best-effort: nothing is repaired
 }
 

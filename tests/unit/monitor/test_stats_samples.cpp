@@ -73,7 +73,8 @@ TEST(StatsSamples, PerTopicRatesFromCumulativeCounts) {
   a.add(StatsKind::kDataCount, {w2, "", 10}, 0.0);
   a.add(StatsKind::kDataCount, {w2, "", 110}, 4.0);
   a.add(StatsKind::kPublicationThroughput, {w1, "", 5000}, 3.0);
-  a.add(StatsKind::kPublicationThroughput, {w1, "", 5600}, 9.0);  // the latest counts
+  a.add(StatsKind::kPublicationThroughput, {w1, "", 4.8e6}, 6.0);  // a burst after a stall: the median ignores it
+  a.add(StatsKind::kPublicationThroughput, {w1, "", 5600}, 9.0);
   a.add(StatsKind::kSubscriptionThroughput, {rd, "", 4000}, 9.0);
   a.add(StatsKind::kHistoryLatency, {w1, rd, 200e3}, 5.0);
   a.add(StatsKind::kHistoryLatency, {w2, rd, 400e3}, 6.0);
