@@ -14,9 +14,10 @@ PACKAGES=(
   python3 iproute2 procps openssl zlib1g-dev
 )
 # Test-only tools (deploy/test.sh): docker-compose validates the bench's compose files (no engine needed); nodejs
-# runs the independent MCAP reader (tests/mcap_reader, its npm packages installed by a ctest fixture).
+# runs the independent MCAP reader (tests/mcap_reader, its npm packages installed by a ctest fixture); tshark
+# decodes the RTPS of the multi-host test's capture (its debconf question answered below: no setuid dumpcap).
 # deploy/Dockerfile passes --no-test-tools: the image builds and runs rotamag, it runs no tests.
-TEST_TOOLS=(docker-compose nodejs)
+TEST_TOOLS=(docker-compose nodejs tshark)
 case "${1:-}" in
   "") PACKAGES+=("${TEST_TOOLS[@]}") ;;
   --no-test-tools) ;;
@@ -41,6 +42,10 @@ echo "[setup] installing: ${missing[*]}"
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
+# tshark's wireshark-common asks whether non-root users may capture; answer no, without a prompt.
+if printf '%s\n' "${missing[@]}" | grep -qx tshark; then
+  echo "wireshark-common wireshark-common/install-setuid boolean false" | $SUDO debconf-set-selections
+fi
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 echo "[setup] done"

@@ -24,6 +24,7 @@
 #include "model_calibration.h"
 #include "monitor_commands.h"
 #include "record_commands.h"
+#include "stats_command.h"
 #include "rotamag/config/coil_config.h"
 #include "rotamag/dds/msg_convert.h"
 #include "rotamag/dds/node.h"
@@ -315,11 +316,13 @@ int run(int argc, char** argv) {
 
   cli::MonitorCommands monitor(app);  // topics, echo, hz (docs/cli.md "Monitoring")
   cli::RecordCommands recording(app, argc, argv);  // record, replay, export (docs/recording.md)
+  cli::StatsCommand stats(app);       // Fast DDS statistics (docs/cli.md "stats")
   CLI11_PARSE(app, argc, argv);
 
   try {
     if (auto rc = monitor.run()) return *rc;
     if (auto rc = recording.run()) return *rc;
+    if (auto rc = stats.run()) return *rc;
     if (*solve_hv) return runSolve("helical-velocity", solveHelicalVelocityJson);
     if (*solve_sr) return runSolve("swimmer-resistance", solveSwimmerResistanceJson);
     for (const auto& [sub, calc] : solve_magnet)
