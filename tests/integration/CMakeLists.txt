@@ -18,7 +18,8 @@ endforeach()
 
 # One ctest entry per test case, each on its own DDS domain (base + index), so they can run in parallel. Two
 # build trees testing at once on one machine take different bases (-DROTAMAG_INTEGRATION_DOMAIN_BASE=...).
-set(ROTAMAG_INTEGRATION_DOMAIN_BASE 150 CACHE STRING "first DDS domain of the integration tests")
+# 130 + ~62 cases stays below the unit DDS tests' 200..232 (tests/unit/dds/dds_test_env.h, test_topic_timing.cpp).
+set(ROTAMAG_INTEGRATION_DOMAIN_BASE 130 CACHE STRING "first DDS domain of the integration tests")
 set(ROTAMAG_INTEGRATION_DOMAIN ${ROTAMAG_INTEGRATION_DOMAIN_BASE})
 function(rotamag_integration_test exe name)
   math(EXPR dom "${ROTAMAG_INTEGRATION_DOMAIN} + 1")
@@ -267,3 +268,8 @@ add_dependencies(integration_stats rotamag)
 foreach(t Stats.ReportsAKnownPublisher Stats.NoStatisticsSaysHowToEnableThem)
   rotamag_integration_test(integration_stats ${t})
 endforeach()
+
+# DDS domain ids end at 232 (the RTPS port formula); the unit DDS tests use 200..232.
+if(ROTAMAG_INTEGRATION_DOMAIN GREATER 232)
+  message(FATAL_ERROR "integration test domains run to ${ROTAMAG_INTEGRATION_DOMAIN} (> 232): lower ROTAMAG_INTEGRATION_DOMAIN_BASE")
+endif()
