@@ -32,6 +32,17 @@ amplifier:                # AMC S16A8 current-mode servo; current and voltage li
 # Optional: a horizontal floor z = height [m] that rolling devices rest on (the swimmer ignores it).
 # floor: {height: 0.0}
 
+# The container: the seed's 25 x 25 x 50 mm vial about the workspace centre (localization.yaml's workspace box). Its
+# six faces are walls for every device type (frictionless unilateral contact of each device's hull; the hull is a
+# capsule around what the cameras see); without `floor:` its bottom is the floor rolling devices roll on. Omit the
+# key for an unbounded fluid. docs/plant.md "Container and contact".
+container:
+  min: [-0.0125, -0.0125, -0.025]   # [m]
+  max: [0.0125, 0.0125, 0.025]      # [m]
+
+# Between devices: dipole-dipole force and torque (magnetic) and hull contact (contact); both on by default.
+# interaction: {magnetic: true, contact: true}
+
 devices:
   - file: devices/swimmer.yaml
     initial_position: [0, 0, 0]  # O_h [m]

@@ -394,8 +394,34 @@ void PlantDdsService::publishMagnet() {
   magnet_writer_->write(magnet_msg_);
 }
 
+void PlantDdsService::reportIntegratorFailures() {
+  const long total = sim_.integratorFailures();
+  if (total != integrator_failures_seen_) {
+    node_.count("integrator_failures", static_cast<uint64_t>(total - integrator_failures_seen_));
+    integrator_failures_seen_ = total;
+    const std::vector<IntegratorFailure> failures = sim_.takeIntegratorFailures();
+    bool report = false;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);  // the commands' error rate limiter: at most one report a second
+      const int64_t now = dds::nowNs();
+      if (now - last_error_report_ns_ >= kErrorReportIntervalNs) {
+        report = true;
+        last_error_report_ns_ = now;
+      }
+    }
+    if (report && !failures.empty())
+      node_.reportError("plant integrator failure " + std::to_string(total) + ": " + failures.back().message);
+    if (degraded_until_ < sim_.time()) node_.setState(dds::HealthState::kDegraded);
+    degraded_until_ = sim_.time() + 1.0;
+  } else if (degraded_until_ >= 0.0 && sim_.time() > degraded_until_) {
+    degraded_until_ = -1.0;
+    node_.setState(dds::HealthState::kOk);
+  }
+}
+
 void PlantDdsService::stepAndPublish(long tick, int publish_every, bool await_cameras) {
   sim_.step();
+  reportIntegratorFailures();
   if (magnet_writer_) {
     if (sim_.magnet().stale) magnet_flags_ |= kMagnetCommandStale;  // between samples too
     if (!sim_.magnetInput().enabled) magnet_flags_ |= kMagnetDisabled;

@@ -7,7 +7,9 @@
 //        rotamag/device/ground_truth (stream) one sample per device per publish tick and per camera frame instant
 //        rotamag/magnet/state        (stream) at publish.magnet_state_rate, only with a commanded rotating_dipole
 //        rotamag/camera/*            (CameraPublisher, optional) frames and calibrations
-//        rotamag/health              (via Node) counters: commands_applied, commands_rejected, overruns, ...
+//        rotamag/health              (via Node) counters: commands_applied, commands_rejected, overruns,
+//                                    integrator_failures (a CVODE failure: reported as an error, state DEGRADED for
+//                                    1 s of model time; the plant resets the integrator and keeps publishing), ...
 // Every output of model time t is stamped ModelClock::stampNs(t), so a camera frame and the ground truth of the
 // same instant carry the same header.stamp_ns. The model itself (rotamag_plant) knows nothing of DDS.
 #include <cstdint>
@@ -93,6 +95,7 @@ class PlantDdsService {
   // await_cameras), coil state and ground truth every publish_every ticks, ground truth with every frame.
   void stepAndPublish(long tick, int publish_every, bool await_cameras);
   int failed(const std::exception& e);  // reports a model failure; the exit code
+  void reportIntegratorFailures();      // after a step: CVODE failures the simulator recovered from
   void publish();       // coil state and ground truth
   void publishTruth();  // ground truth only
   void publishMagnet();  // magnet state (with a commanded magnet)
@@ -118,6 +121,8 @@ class PlantDdsService {
   std::vector<std::pair<int64_t, PendingMagnet>> queued_magnet_;
   bool magnet_rejected_ = false;                               // since the last magnet-state sample
   int64_t last_error_report_ns_ = 0;
+  long integrator_failures_seen_ = 0;
+  double degraded_until_ = -1.0;  // model time the DEGRADED state of an integrator failure lasts to [s]
   uint64_t suppressed_errors_ = 0;
 };
 

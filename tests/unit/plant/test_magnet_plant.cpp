@@ -50,6 +50,7 @@ PlantConfig magnetPlant(const Vec3& magnet_pos, const Quat& magnet_q, bool comma
   cfg.cameras_file.clear();
   cfg.floor.present = true;
   cfg.floor.height = 0.0;
+  cfg.container.present = false;  // the ch.4 rig's tank, not the seed's vial of plant.yaml
   cfg.devices[0].spec = sphereSpec();
   cfg.devices[0].initial_position = Vec3(0.0, 0.0, kR);
   cfg.devices[0].initial_axis = Vec3::UnitX();  // body frame = world at the start (rolled by `roll` about x)

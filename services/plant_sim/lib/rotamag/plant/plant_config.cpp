@@ -142,6 +142,14 @@ void validate(const PlantConfig& c) {
     bad("field_sources: at most one rotating_dipole may be commanded (rotamag/magnet/command names no magnet)");
   if (!std::isfinite(c.floor.height)) bad("floor.height: must be finite");
   if (c.lumen.present && c.floor.present) bad("lumen: a plant has either a floor or a lumen, not both");
+  if (c.container.present) {
+    if (!(c.container.min.allFinite() && c.container.max.allFinite())) bad("container: min and max must be finite");
+    for (int a = 0; a < 3; ++a)
+      if (!(c.container.max[a] > c.container.min[a])) bad("container: max must exceed min on every axis");
+    if (c.lumen.present) bad("container: a plant has either a container or a lumen, not both");
+    if (c.floor.present && !(c.floor.height >= c.container.min.z() && c.floor.height < c.container.max.z()))
+      bad("floor.height: must lie inside the container (container.min z <= height < container.max z)");
+  }
   std::unique_ptr<device::Lumen> lumen;
   if (c.lumen.present) {
     try {
@@ -172,6 +180,10 @@ void validate(const PlantConfig& c) {
         d.initial_position.z() - d.spec.sphere_radius < c.floor.height - 1e-9)
       bad("devices: " + d.spec.device_id + " starts inside the floor (centre z - radius = " +
           num(d.initial_position.z() - d.spec.sphere_radius) + " m < floor.height " + num(c.floor.height) + " m)");
+    if (c.container.present && (d.initial_position.array() < c.container.min.array()).any())
+      bad("devices: " + d.spec.device_id + " starts outside the container (initial_position below container.min)");
+    if (c.container.present && (d.initial_position.array() > c.container.max.array()).any())
+      bad("devices: " + d.spec.device_id + " starts outside the container (initial_position above container.max)");
     if (d.spec.type == DeviceType::kThreadedCapsule && !lumen)
       bad("devices: " + d.spec.device_id + " is a threaded_capsule, which moves only in a lumen (add `lumen:`)");
     if (lumen && (d.spec.type == DeviceType::kThreadedCapsule || d.spec.type == DeviceType::kRollingSphere)) {
@@ -208,8 +220,8 @@ PlantConfig loadPlantConfig(const std::string& path) {
   const YAML::Node root = loadYamlFile(path);
   y.requireMap(root, "");
   y.onlyKeys(root, "",
-             {"fluid", "gravity", "coils", "amplifier", "field_sources", "floor", "lumen", "devices", "integration",
-              "publish", "cameras"});
+             {"fluid", "gravity", "coils", "amplifier", "field_sources", "floor", "lumen", "container", "interaction",
+              "devices", "integration", "publish", "cameras"});
   PlantConfig c;
   c.source_file = path;
 
@@ -246,6 +258,26 @@ PlantConfig loadPlantConfig(const std::string& path) {
   }
 
   if (y.has(root, "lumen")) c.lumen = readLumen(y, root["lumen"]);
+
+  if (y.has(root, "container")) {
+    const YAML::Node n = root["container"];
+    y.requireMap(n, "container");
+    y.onlyKeys(n, "container", {"min", "max"});
+    c.container.present = true;
+    c.container.min = y.vec3(y.require(n, "container", "min"), "container.min");
+    c.container.max = y.vec3(y.require(n, "container", "max"), "container.max");
+    for (int a = 0; a < 3; ++a)
+      if (!(c.container.max[a] > c.container.min[a]))
+        y.fail(n, "container", "max must exceed min on every axis (axis " + std::to_string(a) + ")");
+  }
+
+  if (y.has(root, "interaction")) {
+    const YAML::Node n = root["interaction"];
+    y.requireMap(n, "interaction");
+    y.onlyKeys(n, "interaction", {"magnetic", "contact"});
+    c.interaction.magnetic = y.boolean(n, "interaction", "magnetic", c.interaction.magnetic);
+    c.interaction.contact = y.boolean(n, "interaction", "contact", c.interaction.contact);
+  }
 
   const YAML::Node devices = y.require(root, "", "devices");
   if (!devices.IsSequence() || devices.size() == 0) y.fail(devices, "devices", "must be a non-empty list");

@@ -81,6 +81,23 @@ struct LumenConfig {
 // The geometry of a present lumen; throws std::invalid_argument for a bad one.
 device::Lumen makeLumen(const LumenConfig& lumen);
 
+// Optional container (the vial or tank): an axis-aligned box whose six faces are walls for every device type
+// (frictionless unilateral contact of the devices' hulls, rotamag/contact/contact_solver.h). Without `floor:`, its
+// bottom face is also the floor rolling devices roll on. docs/plant.md "Container and contact".
+struct ContainerConfig {
+  bool present = false;
+  Vec3 min = Vec3::Zero();  // [m]
+  Vec3 max = Vec3::Zero();  // [m]
+};
+
+// Between devices (docs/plant.md "Several devices"): the dipole-dipole field of each device's magnet at the others'
+// (force and torque; on by default) and contact between their hulls (they never pass through each other). The
+// switches exist for tests that isolate one device.
+struct InteractionConfig {
+  bool magnetic = true;
+  bool contact = true;
+};
+
 struct IntegrationConfig {
   double step = 1e-3;         // [s] input sampling / output interval; CVODE steps adaptively inside it
   double rtol = 1e-6;         // CVODE relative tolerance
@@ -104,6 +121,8 @@ struct PlantConfig {
   std::vector<FieldSourceConfig> field_sources{FieldSourceConfig{}};  // default: the coils
   FloorConfig floor;
   LumenConfig lumen;
+  ContainerConfig container;
+  InteractionConfig interaction;
   std::vector<DevicePlacement> devices;
   IntegrationConfig integration;
   PublishConfig publish;

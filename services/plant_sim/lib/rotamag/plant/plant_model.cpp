@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "rotamag/device/device_types.h"
+#include "rotamag/magnet/dipole_field.h"
 
 namespace rotamag::plant {
 
@@ -63,6 +64,18 @@ PlantModel::PlantModel(PlantConfig config) : config_(std::move(config)) {
   floor_.present = config_.floor.present;
   floor_.point = Vec3(0.0, 0.0, config_.floor.height);
   floor_.normal = Vec3::UnitZ();
+  if (config_.container.present) {
+    container_ = contact::Container{config_.container.min, config_.container.max};
+    walls_ = container_->walls();
+    if (!floor_.present) {  // the container's bottom is the floor rolling devices roll on
+      floor_.present = true;
+      floor_.point = Vec3(0.0, 0.0, config_.container.min.z());
+    }
+  }
+  for (const auto& d : devices_) {
+    hulls_.push_back(contact::deviceHull(*d));
+    rolls_on_floor_.push_back(d->type() == DeviceType::kRollingSphere);
+  }
   if (config_.lumen.present) lumen_ = std::make_shared<const device::Lumen>(makeLumen(config_.lumen));
 }
 
@@ -99,6 +112,14 @@ PlantWorkspace PlantModel::makeWorkspace() const {
   ws.sources = sources_;
   ws.coil_source = coil_source_;
   ws.magnet_source = magnet_source_;
+  const std::size_t n = devices_.size();
+  ws.R.resize(n);
+  ws.magnet_moment.resize(n);
+  ws.loads.resize(n);
+  ws.hulls.resize(n);
+  const std::size_t max_contacts = 12 * n + n * (n - 1) / 2;
+  ws.contacts.reserve(max_contacts);
+  ws.solver.reserve(static_cast<int>(n), static_cast<int>(max_contacts));
   return ws;
 }
 
@@ -162,41 +183,83 @@ void PlantModel::derivative(double t, const double* y, const PlantInputs& in, Pl
     static_cast<field::RotatingDipoleSource&>(ws.sources.source(ws.magnet_source))
         .setState(magnetAt(in.magnet, t).state);
 
-  for (int k = 0; k < deviceCount(); ++k) {
+  const int n = deviceCount();
+  // Pose and dipole of every device first: each magnet also sees the others' dipole fields.
+  for (int k = 0; k < n; ++k) {
     const device::BodyDynamics& d = devices_[k]->dynamics();
     const double* s = y + deviceOffset(k);
-    double* ds = ydot + deviceOffset(k);
-    const Vec3 p(s[0], s[1], s[2]);
-    const double qw = s[3], qx = s[4], qy = s[5], qz = s[6];
-    const double n2 = qw * qw + qx * qx + qy * qy + qz * qz;
-    const Mat3 R = Quat(qw, qx, qy, qz).normalized().toRotationMatrix();  // world_R_helix
-
+    ws.R[k] = Quat(s[3], s[4], s[5], s[6]).normalized().toRotationMatrix();  // world_R_helix
+    ws.loads[k].origin = Vec3(s[0], s[1], s[2]);
+    ws.magnet_moment[k] = ws.R[k] * d.dipole;
+    ws.devices[k].magnet_position = ws.loads[k].origin + ws.R[k] * d.magnet_offset;
+  }
+  for (int k = 0; k < n; ++k) {
+    const device::BodyDynamics& d = devices_[k]->dynamics();
+    const Mat3& R = ws.R[k];
     // Field and gradient of every source at the magnet centre O_m = O_h + k (coils: exact Biot-Savart).
     const Vec3 k_w = R * d.magnet_offset;
-    const Vec3 pm = p + k_w;
-    const FieldSample fs = ws.sources.sample(pm);
-    const Vec3 m_w = R * d.dipole;
+    const Vec3& pm = ws.devices[k].magnet_position;
+    FieldSample fs = ws.sources.sample(pm);
+    // Dipole-dipole interaction (docs/physics.md "Several devices"): the other magnets as point dipoles.
+    if (config_.interaction.magnetic)
+      for (int j = 0; j < n; ++j) {
+        if (j == k) continue;
+        const Vec3 r = pm - ws.devices[j].magnet_position;
+        if (!(r.squaredNorm() > 1e-18)) continue;  // coincident centres (contact keeps them apart)
+        fs.b += magnet::dipoleFieldB(ws.magnet_moment[j], r);
+        fs.grad += magnet::dipoleFieldGradientB(ws.magnet_moment[j], r);
+      }
+    const Vec3& m_w = ws.magnet_moment[k];
     const Vec3 tau_mag = m_w.cross(fs.b);                  // tau = m x B
     const Vec3 f_mag = fs.grad.transpose() * m_w;           // F = grad(m . B): F_j = m_i dB_i/dx_j
-
     // Non-fluidic wrench about O_h (seed ch.2 eq 35: f, tau are the non-fluidic loads).
-    const Vec3 f_w = f_mag + d.net_weight;
-    const Vec3 tau_w = tau_mag + k_w.cross(f_mag) + (R * d.com_offset).cross(d.net_weight);
-    // Low-Reynolds motion from the device type: by default [v; omega]_h = [A B; B^T C]^-1 [f; tau]_h; a type with
-    // a contact model (rolling_sphere) rolls on the floor.
-    device::BodyLoads loads;
-    loads.R = R;
-    loads.position = p;
-    loads.force = f_w;
-    loads.torque = tau_w;
-    // In a lumen its wall is the support (seed ch.4 sec.III).
-    const Vec6 twist_h = lumen_ ? devices_[k]->bodyTwistInLumen(loads, *lumen_) : devices_[k]->bodyTwist(loads, floor_);
-    const Vec3 v_w = R * twist_h.head<3>();
-    const double wx = twist_h[3], wy = twist_h[4], wz = twist_h[5];
+    ws.loads[k].force = f_mag + d.net_weight;
+    ws.loads[k].torque = tau_mag + k_w.cross(f_mag) + (R * d.com_offset).cross(d.net_weight);
+    DeviceOutputs& o = ws.devices[k];
+    o.magnetic_torque = tau_mag;
+    o.magnetic_force = f_mag;
+    o.field = fs.b;
+    o.contact_force.setZero();
+  }
 
-    ds[0] = v_w.x();
-    ds[1] = v_w.y();
-    ds[2] = v_w.z();
+  // Contact with the container's walls and between devices (unilateral constraint forces, contact_solver.h).
+  ws.contacts.clear();
+  if (container_ || (config_.interaction.contact && n > 1)) {
+    for (int k = 0; k < n; ++k) ws.hulls[k] = contact::placeHull(hulls_[k], ws.loads[k].origin, ws.R[k]);
+    if (container_)
+      for (int k = 0; k < n; ++k)
+        for (int w = 0; w < 6; ++w)
+          if (!(w == contact::Container::kFloor && rolls_on_floor_[k]))
+            contact::wallContacts(k, ws.hulls[k], walls_[w], ws.contacts);
+    if (config_.interaction.contact)
+      for (int a = 0; a < n; ++a)
+        for (int b = a + 1; b < n; ++b) contact::pairContact(a, ws.hulls[a], b, ws.hulls[b], ws.contacts);
+  }
+  ws.active_contacts = 0;
+  if (!ws.contacts.empty()) {
+    for (int k = 0; k < n; ++k) ws.devices[k].contact_force = -ws.loads[k].force;
+    ws.active_contacts = ws.solver.solve(
+        ws.contacts, ws.loads,
+        [&](int k, const Vec3& f, const Vec3& t) { return worldTwist(k, ws.R[k], ws.loads[k].origin, f, t); },
+        kContactRelaxation);
+    for (int k = 0; k < n; ++k) ws.devices[k].contact_force += ws.loads[k].force;
+  }
+
+  for (int k = 0; k < n; ++k) {
+    const double* s = y + deviceOffset(k);
+    double* ds = ydot + deviceOffset(k);
+    const double qw = s[3], qx = s[4], qy = s[5], qz = s[6];
+    const double n2 = qw * qw + qx * qx + qy * qy + qz * qz;
+    const Mat3& R = ws.R[k];
+    // Low-Reynolds motion from the device type: by default [v; omega]_h = [A B; B^T C]^-1 [f; tau]_h; a type with
+    // a contact model (rolling_sphere) rolls on the floor; in a lumen its wall is the support (seed ch.4 sec.III).
+    const contact::BodyTwist tw = worldTwist(k, R, ws.loads[k].origin, ws.loads[k].force, ws.loads[k].torque);
+    const Vec3 w_h = R.transpose() * tw.omega;
+    const double wx = w_h.x(), wy = w_h.y(), wz = w_h.z();
+
+    ds[0] = tw.v.x();
+    ds[1] = tw.v.y();
+    ds[2] = tw.v.z();
     // q' = 1/2 q (x) (0, omega_h)  (body rates), minus the norm-drift correction.
     const double lam = kQuaternionStabilization * (n2 - 1.0);
     ds[3] = 0.5 * (-qx * wx - qy * wy - qz * wz) - lam * qw;
@@ -205,15 +268,27 @@ void PlantModel::derivative(double t, const double* y, const PlantInputs& in, Pl
     ds[6] = 0.5 * (qw * wz + qx * wy - qy * wx) - lam * qz;
 
     DeviceOutputs& o = ws.devices[k];
-    o.velocity = v_w;
-    o.angular_velocity = R * twist_h.tail<3>();
-    o.magnetic_torque = tau_mag;
-    o.magnetic_force = f_mag;
-    o.field = fs.b;
-    o.magnet_position = pm;
+    o.velocity = tw.v;
+    o.angular_velocity = tw.omega;
+    device::BodyLoads loads;
+    loads.R = R;
+    loads.position = ws.loads[k].origin;
+    loads.force = ws.loads[k].force;
+    loads.torque = ws.loads[k].torque;
     o.on_floor = lumen_ ? devices_[k]->onLumenWall(loads, *lumen_)
                         : floor_.present && devices_[k]->onSupport(loads, floor_);
   }
+}
+
+contact::BodyTwist PlantModel::worldTwist(int k, const Mat3& R, const Vec3& p, const Vec3& force,
+                                          const Vec3& torque) const {
+  device::BodyLoads loads;
+  loads.R = R;
+  loads.position = p;
+  loads.force = force;
+  loads.torque = torque;
+  const Vec6 twist_h = lumen_ ? devices_[k]->bodyTwistInLumen(loads, *lumen_) : devices_[k]->bodyTwist(loads, floor_);
+  return contact::BodyTwist{R * twist_h.head<3>(), R * twist_h.tail<3>()};
 }
 
 }  // namespace rotamag::plant

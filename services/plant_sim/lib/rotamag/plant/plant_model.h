@@ -15,9 +15,13 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "rotamag/config/coil_config.h"
+#include "rotamag/contact/contact_hull.h"
+#include "rotamag/contact/contact_solver.h"
+#include "rotamag/contact/container.h"
 #include "rotamag/device/device_model.h"
 #include "rotamag/drive_core/schedule_playback.h"
 #include "rotamag/device/helical_swimmer.h"
@@ -93,6 +97,7 @@ struct DeviceOutputs {
   Vec3 magnet_position = Vec3::Zero();   // [m]
   bool on_floor = false;                 // resting on its support: the floor, or the lumen's wall (types with a
                                          // contact model)
+  Vec3 contact_force = Vec3::Zero();     // sum of the container's and the other devices' contact forces [N]
 };
 
 // Mutable scratch of one evaluation; sized once by PlantModel::makeWorkspace().
@@ -102,6 +107,14 @@ struct PlantWorkspace {
   field::FieldSourceSet sources;  // the configured sources; their state (coil currents) is set per evaluation
   int coil_source = -1;           // index of the CoilFieldSource in `sources`, -1 if the coils apply no field
   int magnet_source = -1;         // index of the commanded RotatingDipoleSource, -1 if none
+  // Per device: pose and the loads before contact; the hulls and contacts of this evaluation.
+  std::vector<Mat3> R;
+  std::vector<Vec3> magnet_moment;             // world [A m^2]
+  std::vector<contact::BodyLoad> loads;
+  std::vector<contact::WorldCapsule> hulls;
+  std::vector<contact::Contact> contacts;
+  contact::ContactSolver solver;
+  int active_contacts = 0;                     // contacts carrying a force in this evaluation
 };
 
 class PlantModel {
@@ -137,6 +150,11 @@ class PlantModel {
   const device::SupportPlane& floor() const { return floor_; }
   // The lumen the devices move in (plant.yaml `lumen:`), or nullptr.
   const device::Lumen* lumen() const { return lumen_.get(); }
+  // The container (plant.yaml `container:`), or nullptr; device k's contact hull.
+  const contact::Container* container() const { return container_ ? &*container_ : nullptr; }
+  const contact::CapsuleHull& hull(int k) const { return hulls_[k]; }
+  // Penetration of a wall or another device is relaxed at this rate [1/s] (contact_solver.h).
+  static constexpr double kContactRelaxation = 100.0;
 
   PlantWorkspace makeWorkspace() const;
   void initialState(double* y) const;                     // zero currents, configured poses
@@ -155,6 +173,12 @@ class PlantModel {
   int magnet_source_ = -1;
   device::SupportPlane floor_;
   std::shared_ptr<const device::Lumen> lumen_;
+  std::optional<contact::Container> container_;
+  std::array<contact::WallPlane, 6> walls_{};
+  std::vector<contact::CapsuleHull> hulls_;
+  std::vector<char> rolls_on_floor_;  // the type's own no-slip floor contact replaces the container's floor wall
+  // World twist of device k under world loads (its type's twist law with the floor or lumen as support).
+  contact::BodyTwist worldTwist(int k, const Mat3& R, const Vec3& p, const Vec3& force, const Vec3& torque) const;
 };
 
 }  // namespace rotamag::plant

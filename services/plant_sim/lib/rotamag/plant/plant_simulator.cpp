@@ -41,7 +41,12 @@ struct PlantSimulator::Cvode {
 
   static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
     auto* sim = static_cast<PlantSimulator*>(user);
-    sim->model_.derivative(t, N_VGetArrayPointer(y), sim->inputs_, sim->ws_, N_VGetArrayPointer(ydot));
+    double* yd = N_VGetArrayPointer(ydot);
+    sim->model_.derivative(t, N_VGetArrayPointer(y), sim->inputs_, sim->ws_, yd);
+    // A non-finite derivative is a recoverable error: CVODE retries with a smaller step, and reports a failure
+    // (recovered by PlantSimulator::recover) if that does not help.
+    for (int i = 0, n = sim->model_.stateSize(); i < n; ++i)
+      if (!std::isfinite(yd[i])) return 1;
     return 0;
   }
 
@@ -84,6 +89,8 @@ PlantSimulator::PlantSimulator(const PlantModel& model)
   Cvode::check(CVodeSetMaxNumSteps(cv_->mem, 100000), "CVodeSetMaxNumSteps");
   // The step never crosses an output boundary (inputs change there), so a bound keeps the first step sane.
   Cvode::check(CVodeSetMaxStep(cv_->mem, model_.config().integration.step), "CVodeSetMaxStep");
+  last_good_.assign(N_VGetArrayPointer(cv_->y), N_VGetArrayPointer(cv_->y) + n);
+  failures_.reserve(kFailureLog);
   evaluateOutputs();
 }
 
@@ -256,12 +263,23 @@ void PlantSimulator::advance(double dt) {
     return;
   }
   double* y = N_VGetArrayPointer(cv_->y);
-  const Vec3 i_start(y[0], y[1], y[2]);
   if (need_reinit_) reinit();
   const double t_end = t_ + dt;
   Cvode::check(CVodeSetStopTime(cv_->mem, t_end), "CVodeSetStopTime");
   sunrealtype t_ret = t_;
-  Cvode::check(CVode(cv_->mem, t_end, cv_->y, &t_ret, CV_NORMAL), "CVode");
+  const int n_state = model_.stateSize();
+  bool finite = true;  // a state set from outside (setDevicePose) may be bad: never keep it as the good one
+  for (int i = 0; i < n_state && finite; ++i) finite = std::isfinite(y[i]);
+  if (finite) std::copy(y, y + n_state, last_good_.begin());
+  const Vec3 i_start(last_good_[0], last_good_[1], last_good_[2]);
+  const int flag = finite ? CVode(cv_->mem, t_end, cv_->y, &t_ret, CV_NORMAL) : CV_ILL_INPUT;
+  y = N_VGetArrayPointer(cv_->y);
+  bool ok = flag >= 0;
+  for (int i = 0; i < n_state && ok; ++i) ok = std::isfinite(y[i]);
+  if (!ok) {
+    recover(flag >= 0 ? CV_RHSFUNC_FAIL : flag, t_end);
+    y = N_VGetArrayPointer(cv_->y);
+  }
   t_ = t_end;
   ++stats_.steps;
 
@@ -286,6 +304,37 @@ void PlantSimulator::advance(double dt) {
   }
   evaluateOutputs();
   flags_accumulated_ |= flags_now_;
+  if (ok) std::copy(y, y + n_state, last_good_.begin());
+}
+
+void PlantSimulator::recover(int flag, double t_end) {
+  ++stats_.integrator_failures;
+  char* name = CVodeGetReturnFlagName(flag);
+  IntegratorFailure f;
+  f.time = t_end;
+  f.flag = flag;
+  f.message = std::string("CVode failed: ") + (name ? name : "?") + " (" + std::to_string(flag) + ") in the step to t = " +
+              std::to_string(t_end) + " s; state reset to the last good step, integrator restarted";
+  std::free(name);
+  if (failures_.size() >= kFailureLog) failures_.erase(failures_.begin());
+  failures_.push_back(std::move(f));
+  // Back to the last good state, each device inside the container (a pose outside it cannot be integrated back).
+  double* y = N_VGetArrayPointer(cv_->y);
+  std::copy(last_good_.begin(), last_good_.end(), y);
+  if (const contact::Container* box = model_.container())
+    for (int k = 0; k < model_.deviceCount(); ++k) {
+      double* s = y + PlantModel::deviceOffset(k);
+      for (int a = 0; a < 3; ++a) s[a] = std::clamp(s[a], box->min[a], box->max[a]);
+    }
+  t_ = t_end;
+  reinit();
+}
+
+std::vector<IntegratorFailure> PlantSimulator::takeIntegratorFailures() {
+  std::vector<IntegratorFailure> out;
+  out.swap(failures_);
+  failures_.reserve(kFailureLog);
+  return out;
 }
 
 void PlantSimulator::evaluateOutputs() {

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "rotamag/plant/plant_model.h"
@@ -25,6 +26,14 @@ struct SimulatorStats {
   long rhs_evaluations = 0;
   long reinits = 0;           // CVodeReInit calls (command jumps, renormalisations, pose resets)
   long renormalisations = 0;
+  long integrator_failures = 0;  // CVODE failed a step: the state went back to the last good one, CVODE restarted
+};
+
+// A CVODE failure the simulator recovered from (docs/plant.md "Integrator failures").
+struct IntegratorFailure {
+  double time = 0.0;      // model time of the step's end [s]
+  int flag = 0;           // CVODE's return flag
+  std::string message;    // "CVode failed: CV_CONV_FAILURE (-4) at t = ... s"
 };
 
 class PlantSimulator {
@@ -83,12 +92,19 @@ class PlantSimulator {
   void setDevicePose(int k, const Vec3& position, const Quat& orientation);
 
   const SimulatorStats& stats() const;
+  // The failures since the last call (at most the last kFailureLog); the count is stats().integrator_failures.
+  // A failed step still advances time(): the devices hold the state of the last good step (positions projected
+  // into the container), CVODE is restarted from it and the inputs keep applying (docs/plant.md).
+  static constexpr std::size_t kFailureLog = 16;
+  std::vector<IntegratorFailure> takeIntegratorFailures();
+  long integratorFailures() const { return stats_.integrator_failures; }
 
  private:
   struct Cvode;  // SUNDIALS objects (kept out of this header)
   friend struct Cvode;
 
   void reinit();
+  void recover(int flag, double t_end);  // after a failed CVode call
   void evaluateOutputs();
   void applyMagnetInput(const MagnetSnapshot& before, MagnetInput next);  // restarts CVODE on a jump
 
@@ -105,6 +121,8 @@ class PlantSimulator {
   mutable SimulatorStats stats_;
   long banked_steps_ = 0;
   long banked_rhs_ = 0;
+  std::vector<double> last_good_;  // the state after the last successful step (finite)
+  std::vector<IntegratorFailure> failures_;
   std::unique_ptr<Cvode> cv_;
 };
 
