@@ -20,13 +20,14 @@ DeviceEnvironment seedEnvironment() { return DeviceEnvironment{}; }  // corn syr
 
 TEST(DeviceTypes, RegistryNamesAndFactories) {
   EXPECT_EQ(acceptedDeviceTypes(),
-            (std::vector<std::string>{"helical_swimmer", "rolling_sphere", "threaded_capsule"}));
-  EXPECT_EQ(acceptedDeviceTypeList(), "helical_swimmer, rolling_sphere, threaded_capsule");
+            (std::vector<std::string>{"helical_swimmer", "rolling_sphere", "threaded_capsule", "rolling_cylinder"}));
+  EXPECT_EQ(acceptedDeviceTypeList(), "helical_swimmer, rolling_sphere, threaded_capsule, rolling_cylinder");
   ASSERT_NE(findDeviceType("helical_swimmer"), nullptr);
   EXPECT_EQ(findDeviceType("helical_swimmer")->type, DeviceType::kHelicalSwimmer);
   ASSERT_NE(findDeviceType("threaded_capsule"), nullptr);
   EXPECT_EQ(findDeviceType("threaded_capsule")->type, DeviceType::kThreadedCapsule);
-  EXPECT_EQ(findDeviceType("rolling_cylinder"), nullptr);
+  ASSERT_NE(findDeviceType("rolling_cylinder"), nullptr);
+  EXPECT_EQ(findDeviceType("rolling_cylinder")->type, DeviceType::kRollingCylinder);
   EXPECT_STREQ(deviceTypeName(DeviceType::kHelicalSwimmer), "helical_swimmer");
 }
 

@@ -147,6 +147,14 @@ TEST(PlantDeviceFile, EveryShippedFileLoadsForThePlantAndTheLocalizationWithTheS
       EXPECT_EQ(g.body_radius, s.sphere_radius);
       continue;
     }
+    if (s.type == DeviceType::kRollingCylinder) {  // rolling_n42/n52.yaml (ch.3): a flat-ended cylinder
+      EXPECT_NO_THROW(device::makeDeviceModel(s, DeviceEnvironment{}));
+      const camera::DeviceGeometry g = camera::loadDeviceGeometry(f);
+      EXPECT_EQ(g.shape, camera::BodyShape::kCapsule);
+      EXPECT_EQ(g.body_radius, s.cylinder_radius);
+      EXPECT_EQ(g.body_length, s.cylinder_length);
+      continue;
+    }
     ++swimmers;
     EXPECT_EQ(s.type, DeviceType::kHelicalSwimmer);  // no `type:` in the swimmer files: the default
     EXPECT_EQ(s.device_id, d.device_id);
@@ -175,7 +183,7 @@ TEST(PlantDeviceFile, ExplicitHelicalSwimmerTypeIsTheDefault) {
   EXPECT_EQ(typed.moment, plain.moment);
   EXPECT_EQ(std::string(deviceTypeName(typed.type)), "helical_swimmer");
   EXPECT_EQ(acceptedDeviceTypes(),
-            (std::vector<std::string>{"helical_swimmer", "rolling_sphere", "threaded_capsule"}));
+            (std::vector<std::string>{"helical_swimmer", "rolling_sphere", "threaded_capsule", "rolling_cylinder"}));
 }
 
 TEST(PlantDeviceFile, MisspeltKeyIsTheSameErrorForThePlantAndTheLocalization) {
@@ -205,11 +213,12 @@ TEST(PlantDeviceFile, MisspeltKeyIsTheSameErrorForThePlantAndTheLocalization) {
 }
 
 TEST(PlantDeviceFile, UnsupportedTypeIsAClearError) {
-  // rolling_cylinder (seed ch.3) is not registered yet: a file naming it is refused up front, naming the accepted types.
-  const std::string p = writeTemp("dev_cylinder.yaml", "device_id: cylinder1\ntype: rolling_cylinder\n");
+  // A type the registry does not know is refused up front, naming the accepted types (rolling_cylinder, seed ch.3,
+  // is registered since issue 10).
+  const std::string p = writeTemp("dev_cylinder.yaml", "device_id: cylinder1\ntype: soft_helix\n");
   const std::string e = errorOf([&] { loadDeviceSpec(p); });
-  EXPECT_EQ(e, p + ":2: type: unsupported device type 'rolling_cylinder' (accepted: helical_swimmer, rolling_sphere, "
-               "threaded_capsule)");
+  EXPECT_EQ(e, p + ":2: type: unsupported device type 'soft_helix' (accepted: helical_swimmer, rolling_sphere, "
+               "threaded_capsule, rolling_cylinder)");
   EXPECT_EQ(errorOf([&] { camera::loadDeviceGeometry(p); }), e);
   // rolling_sphere (issue 9) loads for the plant and, as a ball of its radius, for the localization.
   const std::string sphere = configPath("devices/rolling_sphere.yaml");

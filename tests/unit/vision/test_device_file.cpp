@@ -154,14 +154,14 @@ TEST(VisionDeviceFile, LocalizationConfigReportsTheDeviceFilesError) {
 }
 
 TEST(VisionDeviceFile, UnsupportedTypeIsAClearError) {
-  // rolling_cylinder is not registered yet: refused, naming the accepted types (rolling_sphere and threaded_capsule
-  // are, issue 9).
-  for (const std::string type : {"rolling_cylinder"}) {
+  // A type the registry does not know: refused, naming the accepted types (rolling_sphere and threaded_capsule
+  // are, issue 9; rolling_cylinder, issue 10).
+  for (const std::string type : {"soft_helix"}) {
     SCOPED_TRACE(type);
     const std::string p = writeFile("typed.yaml", "type: " + type + "\n" +
                                                       readText(rotamag::configPath("devices/swimmer.yaml")));
     const std::string e = errorOf([&] { loadDeviceGeometry(p); });
-    EXPECT_EQ(e, p + ":1: type: unsupported device type '" + type + "' (accepted: helical_swimmer, rolling_sphere, threaded_capsule)");
+    EXPECT_EQ(e, p + ":1: type: unsupported device type '" + type + "' (accepted: helical_swimmer, rolling_sphere, threaded_capsule, rolling_cylinder)");
     EXPECT_EQ(errorOf([&] { rotamag::loadDeviceFile(p); }), e);
   }
   const std::string ok = writeFile("typed_ok.yaml", "type: helical_swimmer\n" +

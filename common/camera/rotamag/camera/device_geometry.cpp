@@ -79,6 +79,8 @@ DeviceGeometry deviceGeometry(const rotamag::DeviceDescription& d) {
     case rotamag::DeviceType::kRollingSphere:
       // The description's own radius (its CameraAppearance carries it as a head of zero offset).
       return sphereGeometry(d.sphere_radius);
+    case rotamag::DeviceType::kRollingCylinder:  // seed ch.3: a flat-ended cylinder about x_b
+      return capsuleGeometry(d.cylinder_radius, d.cylinder_length, CapsuleEnds::kFlat);
     case rotamag::DeviceType::kThreadedCapsule: {
       // Seen from outside, the thread's crests make the outline: a cylinder of the crest radius with rounded ends
       // over the file's end-to-end length (the thread itself is not drawn).

@@ -122,6 +122,36 @@ void readRollingSphere(const YamlReader& y, const YAML::Node& root, DeviceDescri
   s.head_offset = 0.0;
 }
 
+// type: rolling_cylinder (seed ch.3 fig.4-5): a cylinder with the magnet at its centre, rolling with slip.
+void readRollingCylinder(const YamlReader& y, const YAML::Node& root, DeviceDescription& s) {
+  y.onlyKeys(root, "", {"type", "device_id", "cylinder", "magnet", "mass", "density", "drag"});
+  s.device_id = y.requiredNonEmptyString(root, "", "device_id");
+  const YAML::Node cyl = y.require(root, "", "cylinder");
+  y.requireMap(cyl, "cylinder");
+  y.onlyKeys(cyl, "cylinder", {"diameter", "length"});
+  s.cylinder_radius = 0.5 * y.requiredPositive(cyl, "cylinder", "diameter");
+  s.cylinder_length = y.requiredPositive(cyl, "cylinder", "length");
+  s.volume = kPi * s.cylinder_radius * s.cylinder_radius * s.cylinder_length;
+  readMagnet(y, y.require(root, "", "magnet"), s);
+  if (std::abs(s.dipole_direction.x()) > 1e-9)
+    y.fail(root["magnet"]["direction"], "magnet.direction",
+           "must be perpendicular to the cylinder axis x_b (seed ch.3), e.g. [0, 0, 1]");
+  if (y.has(root, "mass") == y.has(root, "density"))
+    y.fail(root, "mass", "give either 'mass' [kg] or 'density' [kg/m^3] (mean density of the device), not both");
+  s.mass = y.has(root, "mass") ? y.requiredPositive(root, "", "mass")
+                               : y.requiredPositive(root, "", "density") * s.volume;
+  const YAML::Node drag = y.require(root, "", "drag");
+  y.requireMap(drag, "drag");
+  y.onlyKeys(drag, "drag", {"rotational_drag", "distance_per_revolution", "translation_factor", "rotation_factor"});
+  s.rotational_drag = y.requiredPositive(drag, "drag", "rotational_drag");
+  s.distance_per_revolution = y.requiredPositive(drag, "drag", "distance_per_revolution");
+  s.translation_drag_factor = y.positive(drag, "drag", "translation_factor", 1.0);
+  s.rotation_drag_factor = y.positive(drag, "drag", "rotation_factor", 1.0);
+  s.turns = 0.0;  // the helix/head entries are the swimmer's
+  s.head_radius = 0.0;
+  s.head_offset = 0.0;
+}
+
 // type: threaded_capsule (seed ch.4 fig.4(d)): a threaded capsule with the magnet at its centre, in a lumen.
 void readThreadedCapsule(const YamlReader& y, const YAML::Node& root, DeviceDescription& s) {
   y.onlyKeys(root, "", {"type", "device_id", "capsule", "thread", "magnet", "mass", "friction"});
@@ -188,6 +218,9 @@ DeviceDescription loadDeviceFile(const std::string& path) {
       break;
     case DeviceType::kThreadedCapsule:
       readThreadedCapsule(y, root, s);
+      break;
+    case DeviceType::kRollingCylinder:
+      readRollingCylinder(y, root, s);
       break;
   }
   validate(s);

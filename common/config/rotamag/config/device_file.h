@@ -24,6 +24,13 @@
 //   mass [kg] or density [kg/m^3]          exactly one (the whole body)
 //   drag: {translation_factor, rotation_factor}   optional, 1 = Stokes in an unbounded fluid
 //
+// type rolling_cylinder (seed ch.3 fig.4-5), on the floor:
+//   device_id, magnet (as above, at the centre; direction perpendicular to the cylinder axis x_b)
+//   cylinder: {diameter, length}
+//   mass [kg] or density [kg/m^3]
+//   drag: {rotational_drag, distance_per_revolution, translation_factor (1), rotation_factor (1)}
+//                                          c [N m s] of ch.3 eq 3 while rolling; advance per turn [m]
+//
 // type threaded_capsule (seed ch.4 fig.4(d)), in a lumen (plant.yaml `lumen:`):
 //   device_id, magnet (as above, at the centre; direction perpendicular to the capsule axis x_b)
 //   capsule: {length, diameter}            end to end; over the thread crests

@@ -45,6 +45,20 @@ void validate(const DeviceDescription& s) {
       bad("friction.load_fraction: must be in [0, 1)");
     if (std::abs(s.dipole_direction.x()) > 1e-9)
       bad("magnet.direction: must be perpendicular to the capsule axis x_b (seed ch.4 sec.III)");
+  } else if (s.type == DeviceType::kRollingCylinder) {
+    if (!(s.cylinder_radius > 0) || !std::isfinite(s.cylinder_radius)) bad("cylinder.diameter: must be > 0");
+    if (!(s.cylinder_length > 0) || !std::isfinite(s.cylinder_length)) bad("cylinder.length: must be > 0");
+    if (!(s.rotational_drag > 0) || !std::isfinite(s.rotational_drag)) bad("drag.rotational_drag: must be > 0");
+    if (!(s.distance_per_revolution > 0 && s.distance_per_revolution < 2.0 * kPi * s.cylinder_radius))
+      bad("drag.distance_per_revolution: must be in (0, 2 pi a) = (0, " + num(2.0 * kPi * s.cylinder_radius) +
+          ") m (rolling with slip)");
+    if (!(s.translation_drag_factor > 0) || !std::isfinite(s.translation_drag_factor))
+      bad("drag.translation_factor: must be > 0");
+    if (!(s.rotation_drag_factor > 0) || !std::isfinite(s.rotation_drag_factor))
+      bad("drag.rotation_factor: must be > 0");
+    if (std::abs(s.dipole_direction.x()) > 1e-9)
+      bad("magnet.direction: must be perpendicular to the cylinder axis x_b (seed ch.3: polarized perpendicular "
+          "to the device's longitudinal axis)");
   } else if (s.type == DeviceType::kRollingSphere) {
     if (!(s.sphere_radius > 0) || !std::isfinite(s.sphere_radius)) bad("sphere.radius: must be > 0");
     if (!(s.translation_drag_factor > 0) || !std::isfinite(s.translation_drag_factor))

@@ -11,7 +11,8 @@ namespace rotamag {
 // The `type:` of a device file; its file spelling and its model factory are in rotamag/device/device_types.h.
 // kRollingSphere: the spherical rolling device of seed ch.4 (fig.4(c)); kThreadedCapsule: the threaded capsule of
 // ch.4 (fig.4(d)), driven through a lumen. Room for the rolling cylinder (ch.3) and soft-magnetic body (ch.5).
-enum class DeviceType { kHelicalSwimmer, kRollingSphere, kThreadedCapsule };
+// kRollingCylinder: the rolling devices of ch.3 (fig.4-5).
+enum class DeviceType { kHelicalSwimmer, kRollingSphere, kThreadedCapsule, kRollingCylinder };
 
 enum class ResistanceModel { kRft, kMeasured };
 
@@ -66,6 +67,13 @@ struct DeviceDescription {
   double thread_anisotropy = 0.0;         // wall friction along the thread / across it, in (0, 1) (0 = no slip)
   double axial_drag = 0.0;                // axial friction of the capsule body besides the thread [N s/m], >= 0
   double friction_load_fraction = 0.0;    // part of the friction proportional to the normal force, in [0, 1)
+  // type rolling_cylinder (seed ch.3 fig.4-5; rotamag/device/rolling_cylinder.h): a cylinder of this radius and
+  // length along x_b, the magnet at its centre (dipole perpendicular to x_b); rotational_drag above is its c of
+  // ch.3 eq 3 while rolling on the floor, and it advances this far per revolution (rolling with slip);
+  // translation/rotation_drag_factor scale the Stokes drag of the equal-volume sphere.
+  double cylinder_radius = 0.0;           // a [m]
+  double cylinder_length = 0.0;           // L [m]
+  double distance_per_revolution = 0.0;   // [m], in (0, 2 pi a)
 };
 
 // The checks a device file is held to, for descriptions from a file or built in code (tests, benches); throws

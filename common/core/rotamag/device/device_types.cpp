@@ -2,6 +2,7 @@
 #include "rotamag/device/device_types.h"
 
 #include "rotamag/device/helical_swimmer.h"
+#include "rotamag/device/rolling_cylinder.h"
 #include "rotamag/device/rolling_sphere.h"
 #include "rotamag/device/threaded_capsule.h"
 #include "rotamag/util/config_error.h"
@@ -17,6 +18,10 @@ std::unique_ptr<DeviceModel> makeRollingSphere(const DeviceDescription& d, const
   return std::make_unique<RollingSphereModel>(RollingSphereModel::make(d, env.fluid, env.gravity));
 }
 
+std::unique_ptr<DeviceModel> makeRollingCylinder(const DeviceDescription& d, const DeviceEnvironment& env) {
+  return std::make_unique<RollingCylinderModel>(RollingCylinderModel::make(d, env.fluid, env.gravity));
+}
+
 std::unique_ptr<DeviceModel> makeThreadedCapsule(const DeviceDescription& d, const DeviceEnvironment& env) {
   return std::make_unique<ThreadedCapsuleModel>(ThreadedCapsuleModel::make(d, env.gravity));
 }
@@ -26,6 +31,7 @@ const DeviceTypeEntry kRegistry[] = {
     {"helical_swimmer", DeviceType::kHelicalSwimmer, &makeHelicalSwimmer},
     {"rolling_sphere", DeviceType::kRollingSphere, &makeRollingSphere},
     {"threaded_capsule", DeviceType::kThreadedCapsule, &makeThreadedCapsule},
+    {"rolling_cylinder", DeviceType::kRollingCylinder, &makeRollingCylinder},
 };
 
 }  // namespace

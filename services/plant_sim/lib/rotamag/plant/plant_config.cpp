@@ -176,10 +176,14 @@ void validate(const PlantConfig& c) {
     if (!d.initial_position.allFinite()) bad("devices: initial_position of " + d.spec.device_id + " must be finite");
     if (!(d.initial_axis.allFinite() && d.initial_axis.norm() > 1e-12))
       bad("devices: initial_axis of " + d.spec.device_id + " must be a non-zero vector");
-    if (c.floor.present && d.spec.type == DeviceType::kRollingSphere &&
-        d.initial_position.z() - d.spec.sphere_radius < c.floor.height - 1e-9)
+    const bool rolling = d.spec.type == DeviceType::kRollingSphere || d.spec.type == DeviceType::kRollingCylinder;
+    const double rolling_radius =
+        d.spec.type == DeviceType::kRollingSphere ? d.spec.sphere_radius : d.spec.cylinder_radius;
+    const bool has_floor = c.floor.present || c.container.present;
+    const double floor_z = c.floor.present ? c.floor.height : c.container.min.z();
+    if (has_floor && rolling && d.initial_position.z() - rolling_radius < floor_z - 1e-9)
       bad("devices: " + d.spec.device_id + " starts inside the floor (centre z - radius = " +
-          num(d.initial_position.z() - d.spec.sphere_radius) + " m < floor.height " + num(c.floor.height) + " m)");
+          num(d.initial_position.z() - rolling_radius) + " m < floor height " + num(floor_z) + " m)");
     if (c.container.present && (d.initial_position.array() < c.container.min.array()).any())
       bad("devices: " + d.spec.device_id + " starts outside the container (initial_position below container.min)");
     if (c.container.present && (d.initial_position.array() > c.container.max.array()).any())

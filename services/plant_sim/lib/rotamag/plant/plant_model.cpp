@@ -74,7 +74,7 @@ PlantModel::PlantModel(PlantConfig config) : config_(std::move(config)) {
   }
   for (const auto& d : devices_) {
     hulls_.push_back(contact::deviceHull(*d));
-    rolls_on_floor_.push_back(d->type() == DeviceType::kRollingSphere);
+    rolls_on_floor_.push_back(d->type() == DeviceType::kRollingSphere || d->type() == DeviceType::kRollingCylinder);
   }
   if (config_.lumen.present) lumen_ = std::make_shared<const device::Lumen>(makeLumen(config_.lumen));
 }
