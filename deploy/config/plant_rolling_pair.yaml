@@ -17,8 +17,9 @@ container:
   min: [-0.030, -0.030, 0.0]   # [m]
   max: [0.030, 0.030, 0.020]   # [m]
 
-# Dipole-dipole force and torque between the devices and contact between their hulls (both on by default; at
-# 10 mm the neighbour's field is ~0.7 uT, at 3 mm ~24 uT against the applied 8 mT).
+# Dipole-dipole force and torque between the devices and contact between their hulls (both on by default). At
+# 10 mm the neighbour's field is ~0.36 mT (4.5 % of the applied 8 mT) and the force up to ~0.36 mN, twice a
+# device's weight on the floor; at 3 mm ~13 mT.
 interaction:
   magnetic: true
   contact: true

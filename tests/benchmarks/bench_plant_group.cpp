@@ -1,6 +1,7 @@
 // Real-time factor of the plant with several devices (issue 10), unpaced: realtime_factor = model seconds per wall
 // second. The rolling devices of seed ch.3 (plant_rolling_pair.yaml's N42 and N52 files, alternating) on the
-// dish's floor, 10 mm apart on a grid (1, 2 or 8 devices), in 8 mT rotating about +y at 7 Hz (above both
+// dish's floor, 15 mm apart on a grid (1, 2 or 8 devices; at 10 mm coaxial neighbours pull up to ~0.4 mN, twice
+// a device's weight, and lift it off the floor, where the support/free switching makes CVODE crawl: docs/plant.md), in 8 mT rotating about +y at 7 Hz (above both
 // step-outs, seed fig.5(b)), commanded every 1 ms with the current rates; 2 s of model time per iteration.
 // Argument 1: magnetic interaction and device-device contact on (1) or off (0). Figures: docs/performance.md.
 #include <benchmark/benchmark.h>
@@ -24,8 +25,8 @@ PlantConfig group(int n, bool interaction) {
   for (int k = 0; k < n; ++k) {
     DevicePlacement d = (k % 2 == 0) ? n42 : n52;
     d.spec.device_id += "_" + std::to_string(k);
-    d.initial_position.x() = -0.015 + 0.010 * (k / 2);
-    d.initial_position.y() = (k % 2 == 0) ? -0.005 : 0.005;
+    d.initial_position.x() = -0.0225 + 0.015 * (k / 2);
+    d.initial_position.y() = (k % 2 == 0) ? -0.0075 : 0.0075;
     cfg.devices.push_back(d);
   }
   cfg.interaction.magnetic = interaction;
