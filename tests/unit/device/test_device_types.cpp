@@ -38,7 +38,7 @@ TEST(DeviceTypes, UnregisteredTypeIsAClearErrorListingTheKnownOnes) {
     makeDeviceModel(d, seedEnvironment());
     FAIL() << "no error";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("unsupported device type (accepted: helical_swimmer, rolling_sphere, threaded_capsule)"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("unsupported device type (accepted: helical_swimmer, rolling_sphere, threaded_capsule, rolling_cylinder)"), std::string::npos)
         << e.what();
   }
 }

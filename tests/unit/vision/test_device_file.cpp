@@ -88,6 +88,13 @@ TEST(VisionDeviceFile, EveryShippedFileGivesTheDescriptionsGeometry) {
       EXPECT_NEAR(g.body_length + 2 * g.body_radius, d.capsule_length, 1e-12);
       continue;
     }
+    if (d.type == rotamag::DeviceType::kRollingCylinder) {  // seed ch.3: a flat-ended cylinder, end to end
+      const DeviceGeometry g = loadDeviceGeometry(f);
+      EXPECT_EQ(g.shape, BodyShape::kCapsule);
+      EXPECT_EQ(g.body_radius, d.cylinder_radius);
+      EXPECT_EQ(g.body_length, d.cylinder_length);
+      continue;
+    }
     const DeviceGeometry g = loadDeviceGeometry(f);
     EXPECT_NO_THROW(g.validate());
     EXPECT_EQ(g.turns, d.turns);

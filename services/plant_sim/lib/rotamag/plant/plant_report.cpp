@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "rotamag/device/rolling_cylinder.h"
 #include "rotamag/device/rolling_sphere.h"
 #include "rotamag/device/threaded_capsule.h"
 
@@ -30,6 +31,12 @@ void logPlantSummary(const PlantModel& model) {
                  a.peak_current, a.continuous_current, a.supply_voltage);
   }
   const double b_ref = referenceFieldMagnitude(model);
+  if (const contact::Container* box = model.container())
+    spdlog::info("plant: container [{:.4g}, {:.4g}] x [{:.4g}, {:.4g}] x [{:.4g}, {:.4g}] m (walls for every device)",
+                 box->min.x(), box->max.x(), box->min.y(), box->max.y(), box->min.z(), box->max.z());
+  if (model.deviceCount() > 1)
+    spdlog::info("plant: {} devices; magnetic interaction {}, contact between devices {}", model.deviceCount(),
+                 model.config().interaction.magnetic ? "on" : "off", model.config().interaction.contact ? "on" : "off");
   for (int k = 0; k < model.deviceCount(); ++k) {
     if (const auto* s = dynamic_cast<const device::RollingSphereModel*>(&model.device(k))) {
       spdlog::info("plant: device {}: rolling_sphere r = {} m, |m| = {:.4g} A m^2, weight less buoyancy {:.4g} N; "
@@ -47,6 +54,14 @@ void logPlantSummary(const PlantModel& model) {
                    c->a_axial, c->b_coupling, c->c_spin, c->c_drag, c->advancePerRadian() * 1e3,
                    c->spec.thread_pitch / (2.0 * kPi) * 1e3, c->stepOutRate(1e-3),
                    model.lumen() ? "" : " (no lumen configured)");
+      continue;
+    }
+    if (const auto* r = dynamic_cast<const device::RollingCylinderModel*>(&model.device(k))) {
+      spdlog::info("plant: device {}: rolling_cylinder a = {} m, L = {} m, |m| = {:.4g} A m^2, weight less buoyancy "
+                   "{:.4g} N; c = {:.4g} N m s, {:.4g} mm per revolution (slip ratio {:.3f}); step-out m|B|/c = "
+                   "{:.4g} Hz at 8 mT", r->spec.device_id, r->radius, r->length, r->dipole.norm(), r->net_weight.norm(),
+                   r->rolling_drag, r->spec.distance_per_revolution * 1e3, r->slip_ratio,
+                   r->stepOutRate(8e-3) / (2.0 * kPi));
       continue;
     }
     if (model.device(k).type() != DeviceType::kHelicalSwimmer) {
