@@ -23,11 +23,12 @@ ORG=${ROTAMAG_SECURITY_ORG:-rotamag-lab}
 
 # What each role may WRITE (publish). Everyone may read every rotamag topic (governance: read access control off;
 # data and submessages encrypted, so only authenticated participants of this CA hold the keys).
-# Every identity may write its own rotamag/health and the simulated clock's rotamag/clock/ack.
+# Every identity may write its own rotamag/health and the simulated clock's rotamag/clock/ack. Planners and drives
+# answer operator commands on rotamag/operator/ack (docs/cli.md "Acknowledgements").
 # latency: the ping/pong topics of tests/benchmarks/bench_dds_latency only.
 declare -A ROLE_TOPICS=(
-  [planner]="rotamag/field/setpoint rotamag/magnet/setpoint rotamag/planner/status rotamag/magnet/planner_status"
-  [drive]="rotamag/coil/command rotamag/magnet/command rotamag/drive/status rotamag/magnet/drive_status"
+  [planner]="rotamag/field/setpoint rotamag/magnet/setpoint rotamag/planner/status rotamag/magnet/planner_status rotamag/operator/ack"
+  [drive]="rotamag/coil/command rotamag/magnet/command rotamag/drive/status rotamag/magnet/drive_status rotamag/operator/ack"
   [plant]="rotamag/coil/state rotamag/magnet/state rotamag/device/ground_truth rotamag/camera/frame rotamag/camera/calibration rotamag/clock/tick"
   [amplifier]="rotamag/coil/state rotamag/magnet/state"
   [camera]="rotamag/camera/frame rotamag/camera/calibration"

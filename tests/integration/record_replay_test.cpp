@@ -386,7 +386,9 @@ TEST(RecordReplay, ReplayedFramesReproduceTheLocalizedPoses) {
   });
   ASSERT_TRUE(reader->waitForMatch(30s)) << loc->logTail();
   const std::string log = s.scratch() + "/replay.log";
-  ASSERT_EQ(runRotamag({"replay", file, "--domain", std::to_string(replay_domain), "--rate", "0.5", "--topics", frame_topic,
+  // A quarter of the recorded pace: the frames are best effort into a keep-last reader on the wall clock, and beside
+  // another test on 2 cores a localization at half pace skipped 9 of 118 frame sets (stop 18's suite).
+  ASSERT_EQ(runRotamag({"replay", file, "--domain", std::to_string(replay_domain), "--rate", "0.25", "--topics", frame_topic,
                         rotamag::dds::topic::kCameraCalibration, "--match-wait", "3"}, log, {}, 600), 0) << slurp(log);
   std::this_thread::sleep_for(500ms);
   std::lock_guard<std::mutex> l(m);
