@@ -2,7 +2,8 @@
 // hears the strongest writer only; when that writer falls silent, the missed deadline hands the instance to the
 // next-strongest writer's next sample; when the stronger one writes again it takes the instance back. A reader
 // with Fast DDS defaults (shared ownership, an outside tool) does not match: nothing but an exclusive writer
-// can reach a drive. Real topic name (the ownership is per topic) on a domain of its own, outside 200..230.
+// can reach a drive. Real topic name (the ownership is per topic) on domains outside 200..230, one per case
+// (test_topic_timing.cpp uses other topics on them).
 #include <atomic>
 #include <string>
 
@@ -67,12 +68,16 @@ TEST_F(TopicOwnershipTest, StrongestWriterHeardSilenceHandsOverAndItTakesBack) {
   msg::MagnetSetpoint p, s;
   p.device_id("primary");
   s.device_id("standby");
-  // The primary owns the instance first (a standby sample arriving before any primary one would be heard).
-  for (int i = 0; i < 5; ++i) {
-    wp->write(p);
-    std::this_thread::sleep_for(20ms);
-  }
-  ASSERT_TRUE(eventually([&] { return from_primary.load() > 0; }, 5s));
+  // The primary owns the instance first (a standby sample arriving before any primary one would be heard). It
+  // writes until the drive hears it: the writers' matches above may be another test's reader on this domain.
+  ASSERT_TRUE(eventually(
+      [&] {
+        wp->write(p);
+        std::this_thread::sleep_for(20ms);
+        return from_primary.load() > 0;
+      },
+      10s));
+  ASSERT_TRUE(r->waitForMatch(10s, 2)) << "the drive's reader did not match both planners";
   // Both write at 100 Hz: only the primary is heard - unless this loaded machine stalled the test past a
   // deadline (the drive counts each silence), which hands over by design.
   const std::string missed = std::string("deadline_missed:") + topic::kMagnetSetpoint;
@@ -113,6 +118,7 @@ TEST_F(TopicOwnershipTest, StrongestWriterHeardSilenceHandsOverAndItTakesBack) {
 }
 
 TEST_F(TopicOwnershipTest, SharedReaderDoesNotMatchASetpointWriter) {
+  ::setenv("ROTAMAG_DOMAIN_ID", "232", 1);  // apart from the case above (231): its writers match only its reader
   Node planner(uniqueService("own-planner"));
   Node tool(uniqueService("own-tool"));
   auto w = planner.makeWriter<msg::MagnetSetpointPubSubType>(topic::kMagnetSetpoint, "setpoint");
