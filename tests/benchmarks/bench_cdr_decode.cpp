@@ -6,11 +6,9 @@
 #include <fastrtps/types/TypeObjectFactory.h>
 
 #include "rotamag/dds/cdr_decode.h"
+#include "rotamag/msg/all_type_objects.h"
 #include "rotamag/msg/cameraPubSubTypes.h"
-#include "rotamag/msg/cameraTypeObject.h"
 #include "rotamag/msg/coilPubSubTypes.h"
-#include "rotamag/msg/coilTypeObject.h"
-#include "rotamag/msg/commonTypeObject.h"
 
 namespace {
 
@@ -18,13 +16,7 @@ namespace t = eprosima::fastrtps::types;
 
 // The type and its dependencies from this process's generated registrations (echo gets them from the wire).
 const t::TypeIdentifier& library(rotamag::dds::TypeLibrary& lib, const std::string& name) {
-  static bool registered = [] {
-    registercommonTypes();
-    registercoilTypes();
-    registercameraTypes();
-    return true;
-  }();
-  (void)registered;
+  rotamag::msg::registerAllTypeObjects();
   auto* f = t::TypeObjectFactory::get_instance();
   const t::TypeIdentifier* id = f->get_type_identifier(name, true);
   lib.add(*id, *f->get_type_object(name, true));

@@ -3,23 +3,9 @@
 // and crashes (SIGSEGV in TypeObjectFactory::get_sequence_identifier, seen in gdb) on the first type with a sequence
 // of a struct it has never registered: rotamag's Health and PositionGoal (eProsima/Fast-DDS #3296, docs/dds.md
 // "Discovery server"). Loaded into the server, this registers rotamag's TypeObjects in its TypeObjectFactory before
-// main(), as every rotamag process does for itself (rotamag/dds/node.cpp registerAllTypeObjects).
-#include "rotamag/msg/cameraTypeObject.h"
-#include "rotamag/msg/clockTypeObject.h"
-#include "rotamag/msg/coilTypeObject.h"
-#include "rotamag/msg/commonTypeObject.h"
-#include "rotamag/msg/deviceTypeObject.h"
-#include "rotamag/msg/healthTypeObject.h"
-#include "rotamag/msg/magnetTypeObject.h"
+// main(), as every rotamag process does for itself (rotamag::msg::registerAllTypeObjects, generated from idl/).
+#include "rotamag/msg/all_type_objects.h"
 
 namespace {
-__attribute__((constructor)) void registerRotamagTypeObjects() {
-  registercommonTypes();
-  registercoilTypes();
-  registerdeviceTypes();
-  registercameraTypes();
-  registermagnetTypes();
-  registerhealthTypes();
-  registerclockTypes();
-}
+__attribute__((constructor)) void registerRotamagTypeObjects() { rotamag::msg::registerAllTypeObjects(); }
 }  // namespace

@@ -10,13 +10,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "rotamag/dds/cdr_decode.h"
-#include "rotamag/msg/cameraTypeObject.h"
-#include "rotamag/msg/clockTypeObject.h"
-#include "rotamag/msg/coilTypeObject.h"
-#include "rotamag/msg/commonTypeObject.h"
-#include "rotamag/msg/deviceTypeObject.h"
-#include "rotamag/msg/healthTypeObject.h"
-#include "rotamag/msg/magnetTypeObject.h"
+#include "rotamag/msg/all_type_objects.h"
 #include "rotamag_samples.h"
 #include "yaml_from_json.h"
 
@@ -28,19 +22,7 @@ using rotamag::dds::CdrDecodeError;
 using rotamag::dds::decodeCdr;
 using rotamag::dds::TypeLibrary;
 
-void registerTypes() {
-  static bool done = [] {
-    registercommonTypes();
-    registercoilTypes();
-    registerdeviceTypes();
-    registercameraTypes();
-    registermagnetTypes();
-    registerhealthTypes();
-    registerclockTypes();
-    return true;
-  }();
-  (void)done;
-}
+void registerTypes() { rotamag::msg::registerAllTypeObjects(); }
 
 // The complete TypeObject of `name` and of everything it needs, from this process's generated registrations
 // (the wire path, discovery + TypeLookup, is the integration test's).

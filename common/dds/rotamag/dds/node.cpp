@@ -2,13 +2,7 @@
 #include <mutex>
 
 #include "rotamag/dds/node.h"
-#include "rotamag/msg/magnetTypeObject.h"
-#include "rotamag/msg/healthTypeObject.h"
-#include "rotamag/msg/deviceTypeObject.h"
-#include "rotamag/msg/commonTypeObject.h"
-#include "rotamag/msg/coilTypeObject.h"
-#include "rotamag/msg/cameraTypeObject.h"
-#include "rotamag/msg/clockTypeObject.h"
+#include "rotamag/msg/all_type_objects.h"
 #include "rotamag/clock/clock.h"
 
 #include <unistd.h>
@@ -189,25 +183,6 @@ struct Node::Impl {
   std::unique_ptr<fdds::DomainParticipantListener> security_listener;  // secure profile only (rotamag/dds/security.h)
 };
 
-namespace {
-// Register the TypeObjects of every IDL file in every process, not only of the types this process uses.
-// Fast DDS 2.9 crashes while discovering a remote endpoint whose type has a sequence of a nested struct
-// (PositionGoal's waypoints, Health's counters) when that type's TypeObject is not registered locally
-// (eProsima/Fast-DDS issue #3296); with all of them registered, type discovery finds them.
-void registerAllTypeObjects() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    registercommonTypes();
-    registercoilTypes();
-    registerdeviceTypes();
-    registercameraTypes();
-    registermagnetTypes();
-    registerhealthTypes();
-    registerclockTypes();
-  });
-}
-}  // namespace
-
 Node::Node(const std::string& service_name) : impl_(std::make_unique<Impl>()), service_(service_name) {
   if (service_.empty()) throw std::invalid_argument("Node: service name must not be empty");
   domain_ = domainFromEnvironment();
@@ -215,7 +190,10 @@ Node::Node(const std::string& service_name) : impl_(std::make_unique<Impl>()), s
   const std::string file = profilesFile();
   const std::string profile = participantProfile();
   loadProfilesOnce(file);
-  registerAllTypeObjects();
+  // The TypeObjects of every IDL file in every process, not only of the types this process uses: Fast DDS 2.9
+  // crashes while discovering a remote endpoint whose type has a sequence of a nested struct (PositionGoal's
+  // waypoints, Health's counters) when that type's TypeObject is not registered locally (eProsima/Fast-DDS #3296).
+  rotamag::msg::registerAllTypeObjects();
 
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos;
