@@ -3,22 +3,29 @@ find_program(FASTDDSGEN fastddsgen REQUIRED)
 file(GLOB ROTAMAG_IDL_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.idl)
 set(GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/gen)
 set(GEN_SOURCES "")
+set(patch_steps "")
 foreach(idl ${ROTAMAG_IDL_FILES})
   get_filename_component(name ${idl} NAME_WE)
-  set(outs ${GEN_DIR}/rotamag/msg/${name}.cxx ${GEN_DIR}/rotamag/msg/${name}PubSubTypes.cxx
-           ${GEN_DIR}/rotamag/msg/${name}TypeObject.cxx
-           ${GEN_DIR}/rotamag/msg/${name}.h ${GEN_DIR}/rotamag/msg/${name}PubSubTypes.h
-           ${GEN_DIR}/rotamag/msg/${name}TypeObject.h)
-  add_custom_command(
-    OUTPUT ${outs}
-    # the generator refuses a missing -d folder
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${GEN_DIR}/rotamag/msg
-    COMMAND ${FASTDDSGEN} -replace -typeobject -I ${CMAKE_CURRENT_SOURCE_DIR} -d ${GEN_DIR}/rotamag/msg ${idl}
-    DEPENDS ${ROTAMAG_IDL_FILES}
-    COMMENT "fastddsgen ${name}.idl"
-    VERBATIM)
-  list(APPEND GEN_SOURCES ${outs})
+  list(APPEND GEN_SOURCES ${GEN_DIR}/rotamag/msg/${name}.cxx ${GEN_DIR}/rotamag/msg/${name}PubSubTypes.cxx
+       ${GEN_DIR}/rotamag/msg/${name}TypeObject.cxx
+       ${GEN_DIR}/rotamag/msg/${name}.h ${GEN_DIR}/rotamag/msg/${name}PubSubTypes.h
+       ${GEN_DIR}/rotamag/msg/${name}TypeObject.h)
+  # the generated constructors register the TypeObjects on every sample: make it once per process
+  list(APPEND patch_steps COMMAND ${CMAKE_COMMAND} -DFILE=${GEN_DIR}/rotamag/msg/${name}TypeObject.cxx -DNAME=${name}
+       -P ${CMAKE_CURRENT_SOURCE_DIR}/register_once.cmake)
 endforeach()
+# One fastddsgen run for all files: it also writes the code of every file an IDL includes (common.idl), so one run
+# per file had several ninja jobs rewriting common.* at once, and a later run undid the patch of an earlier one.
+add_custom_command(
+  OUTPUT ${GEN_SOURCES}
+  # the generator refuses a missing -d folder
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${GEN_DIR}/rotamag/msg
+  COMMAND ${FASTDDSGEN} -replace -typeobject -I ${CMAKE_CURRENT_SOURCE_DIR} -d ${GEN_DIR}/rotamag/msg
+          ${ROTAMAG_IDL_FILES}
+  ${patch_steps}
+  DEPENDS ${ROTAMAG_IDL_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/register_once.cmake
+  COMMENT "fastddsgen idl/*.idl"
+  VERBATIM)
 
 # One registration of every IDL file's TypeObjects, generated from the same file list, so a new .idl cannot be left
 # out of it (the DDS layer, the CDR decoder's tests and the discovery server's preload all call it).
