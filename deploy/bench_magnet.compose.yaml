@@ -37,7 +37,7 @@ services:
   motor-drive:
     <<: *service
     command: ["${ROTAMAG_BIN:-/opt/rotamag/build/bin}/rotamag-motor-drive",
-              "--config", "${ROTAMAG_CONFIG:-/opt/rotamag/deploy/config}/motor_drive.yaml"]
+              "--config", "${ROTAMAG_CONFIG:-/opt/rotamag/deploy/config}/motor_drive.yaml", "--realtime"]
     depends_on: [plant]
     x-rotamag: { ready: { topic_health: true, timeout: 30 } }
 
@@ -57,7 +57,8 @@ services:
     <<: *service
     # ROTAMAG_MAGNET_PLANNER: another planner file of ${ROTAMAG_CONFIG} for another plant's device (e.g. the capsule's)
     command: ["${ROTAMAG_BIN:-/opt/rotamag/build/bin}/rotamag-field-planner", "--config",
-              "${ROTAMAG_CONFIG:-/opt/rotamag/deploy/config}/${ROTAMAG_MAGNET_PLANNER:-planner_magnet.yaml}"]
+              "${ROTAMAG_CONFIG:-/opt/rotamag/deploy/config}/${ROTAMAG_MAGNET_PLANNER:-planner_magnet.yaml}",
+              "--realtime"]
     depends_on: [motor-drive, localization]
     x-rotamag: { ready: { topic_health: true, timeout: 30 } }
 

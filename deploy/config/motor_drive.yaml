@@ -5,7 +5,9 @@ port: sim                  # sim: rotamag/magnet/command to the plant simulator 
                            # over SocketCAN + robot arm (section canopen below; docs/drive.md "canopen port")
 rate_hz: 1000              # loop rate = rotamag/magnet/command rate
 status_rate_hz: 50         # rotamag/magnet/drive_status
-watchdog_timeout: 0.5      # [s] no valid setpoint for this long while running -> spin to zero and retract
+watchdog_timeout: 0.08     # [s] no valid setpoint for this long while running -> spin to zero and retract
+                           # (4 periods of the 50 Hz setpoint stream: the planner's loss acted on within
+                           # 100 ms; run with --realtime so a loaded PC does not trip it falsely)
 shutdown_ramp_time: 15.0   # [s] SIGINT/SIGTERM: retracted within this; must cover the worst case under the limits
 start_enabled: true
 

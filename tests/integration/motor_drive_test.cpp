@@ -4,8 +4,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <mutex>
 #include <optional>
+#include <regex>
+#include <sstream>
 #include <thread>
 #include <vector>
 
@@ -63,8 +66,19 @@ TEST(MotorDriveProcess, FollowsSetpointsAndRetractsWhenTheStreamStops) {
   const std::string scratch = scratchDir("motor_drive_retract");
   auto env = ddsEnvironment();
   env["ROTAMAG_CLOCK"] = "wall";
-  // The shipped configuration: retract [0, 0, 0.28], watchdog 0.5 s, 50 mm/s, 0.2 m/s^2.
-  const std::string config = sourceDir() + "/deploy/config/motor_drive.yaml";
+  // The shipped configuration (retract [0, 0, 0.28], 50 mm/s, 0.2 m/s^2) with the watchdog at 0.5 s: this test
+  // paces its 50 Hz setpoints with sleeps on a loaded machine, and the shipped 80 ms (4 periods) is for a planner
+  // under --realtime. The shipped timing is MotorDrive.ShippedTimingActsOnPlannerLossWithin100ms (unit).
+  const std::string config = scratch + "/motor_drive.yaml";
+  {
+    std::ifstream in(sourceDir() + "/deploy/config/motor_drive.yaml");
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::regex watchdog("watchdog_timeout: *[0-9.]+");
+    const std::string shipped = text.str();
+    ASSERT_TRUE(std::regex_search(shipped, watchdog));
+    std::ofstream(config) << std::regex_replace(shipped, watchdog, "watchdog_timeout: 0.5");
+  }
   ServiceProcess drive("motor_drive", {binDir() + "/rotamag-motor-drive", "--config", config}, env,
                        scratch + "/motor_drive.log");
   for (const auto& [k, v] : env) setenv(k.c_str(), v.c_str(), 1);

@@ -79,6 +79,39 @@ TEST(MotorDrive, WatchdogSpinsDownAndRetracts) {
   EXPECT_GT(rig.cmd().spin_rate, 0);
 }
 
+// Issue 12: with the shipped timing (deploy/config/motor_drive.yaml) the loss of the planner is acted on within
+// 100 ms of its last setpoint: the watchdog trips, the spin starts braking and the magnet starts moving away towards
+// the retract point (a magnet stopped near the device pulls hardest, so moving away is the safe action).
+TEST(MotorDrive, ShippedTimingActsOnPlannerLossWithin100ms) {
+  MotorRig rig(loadMotorDriveConfig(std::string(ROTAMAG_SOURCE_DIR) + "/deploy/config/motor_drive.yaml"));
+  ASSERT_LE(rig.cfg.watchdog_timeout, 0.1);
+  double last_setpoint = 0;
+  for (int k = 0; k < 300; ++k) {  // 6 s at 50 Hz: there and spinning at 30 rad/s
+    rig.drive.applySetpoint(setpoint(kWork, Vec3::UnitY(), 30), rig.now);
+    last_setpoint = rig.now;
+    rig.tick(20);
+  }
+  ASSERT_EQ(rig.drive.mode(), DriveMode::kRunning);
+  ASSERT_EQ(rig.cmd().position, kWork);
+  ASSERT_DOUBLE_EQ(rig.cmd().spin_rate, 30);
+  ASSERT_EQ(rig.drive.status().watchdog_trips, 0u);
+  const double d0 = (kWork - rig.cfg.retract_position).norm();
+  double acted_at = -1;
+  for (int k = 0; k < 1000 && acted_at < 0; ++k) {
+    rig.tick();
+    const bool braking = rig.cmd().spin_rate < 30;
+    const bool leaving = (rig.cmd().position - rig.cfg.retract_position).norm() < d0;
+    if (braking && leaving) acted_at = rig.now - last_setpoint;
+  }
+  ASSERT_GT(acted_at, 0) << "the planner's loss was never acted on";
+  std::printf("planner loss acted on %.3f s after the last setpoint (watchdog %.3f s)\n", acted_at,
+              rig.cfg.watchdog_timeout);
+  EXPECT_GT(acted_at, rig.cfg.watchdog_timeout);  // the watchdog, not something earlier, acted
+  EXPECT_LE(acted_at, 0.100);
+  EXPECT_EQ(rig.drive.mode(), DriveMode::kWatchdog);
+  EXPECT_EQ(rig.drive.status().watchdog_trips, 1u);
+}
+
 TEST(MotorDrive, SetpointStopRetractsAndForgetsTheRequest) {
   MotorRig rig;
   runToWork(rig, -50);

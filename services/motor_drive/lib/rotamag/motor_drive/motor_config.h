@@ -13,7 +13,8 @@ struct MotorDriveConfig {
   std::string port = "sim";            // sim (rotamag/magnet/command) | canopen (CiA 402 spin axis + robot arm)
   double rate_hz = 1000;               // loop rate = rotamag/magnet/command rate
   double status_rate_hz = 50;          // rotamag/magnet/drive_status rate
-  double watchdog_timeout = 0.5;       // [s] no valid setpoint for this long while running -> retract
+  double watchdog_timeout = 0.08;      // [s] no valid setpoint for this long while running -> retract (4 setpoint
+                                       // periods at 50 Hz: planner loss acted on within 100 ms, issue 12)
   double shutdown_ramp_time = 8.0;     // [s] SIGINT/SIGTERM: retracted and stopped within this (>= the worst case)
   bool start_enabled = true;
 
