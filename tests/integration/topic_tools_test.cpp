@@ -35,6 +35,7 @@ using namespace std::chrono_literals;
 using rotamag::testing::binDir;
 using rotamag::testing::ddsEnvironment;
 using rotamag::testing::scratchDir;
+using rotamag::testing::udpOnlyProfiles;
 
 struct CliResult {
   int exit_code = -1;  // -signal if killed
@@ -149,16 +150,6 @@ TEST(TopicTools, EchoPrintsEveryTypeFieldByField) {
           << y.out;
     }
   }
-}
-
-// The shipped profiles with the SHM transport taken out of every participant's user transports (the descriptor
-// stays defined, unused): what a peer on another host can use.
-std::string udpOnlyProfiles() {
-  const std::string profiles = slurp(rotamag::testing::sourceDir() + "/deploy/dds/rotamag_profiles.xml");
-  const std::regex shm_user("(<userTransports>\\s*)<transport_id>rotamag\\.shm</transport_id>");
-  const std::string udp_only = std::regex_replace(profiles, shm_user, "$1");
-  if (udp_only == profiles || std::regex_search(udp_only, shm_user)) throw std::runtime_error("SHM not removed");
-  return udp_only;
 }
 
 int shell(const std::string& cmd) { return std::system((cmd + " >/dev/null 2>&1").c_str()); }

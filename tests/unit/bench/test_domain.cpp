@@ -1,8 +1,12 @@
 // Fresh DDS domain choice for a bench run.
 #include <arpa/inet.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
+
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -43,4 +47,22 @@ TEST(Domain, SkipsADomainWhosePortIsTaken) {
   EXPECT_NE(pickDomainId(pid), first);
   ::close(fd);
   EXPECT_TRUE(domainLooksFree(first));
+}
+
+TEST(Domain, SkipsADomainWhoseSharedMemoryDiscoveryPortIsLocked) {
+  // The default profile binds no socket: a domain in use shows as the shared lock every participant holds on
+  // /dev/shm/fastrtps_port<7400 + 250 d>_sl. Hold one on the PID's domain; the pick moves on.
+  const int pid = 4343;
+  const int first = 100 + pid % 100;
+  EXPECT_EQ(sharedMemoryDiscoveryPort(first), 7400 + 250 * first);
+  const std::string lock = "/dev/shm/fastrtps_port" + std::to_string(sharedMemoryDiscoveryPort(first)) + "_sl";
+  if (::access(lock.c_str(), F_OK) == 0) GTEST_SKIP() << lock << " exists (a participant of that domain here)";
+  const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_EXCL, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_SH), 0);
+  EXPECT_FALSE(domainLooksFree(first));
+  EXPECT_NE(pickDomainId(pid), first);
+  ::close(fd);  // the participant is gone: a leftover file without a lock is a free domain
+  EXPECT_TRUE(domainLooksFree(first));
+  ::unlink(lock.c_str());
 }

@@ -201,7 +201,45 @@ TEST(LocalityChecker, DetectsAWildcardBind) {
 
 class LocalityTest : public testing::DdsTest {};
 
+// The default profile is shared memory only: two participants that discover each other and exchange a sample open
+// no UDP socket at all.
+TEST_F(LocalityTest, DefaultParticipantsOpenNoSocket) {
+  std::set<unsigned long> preexisting;
+  for (const auto& [fd, inode] : socketFds()) preexisting.insert(inode);
+  {
+    Node a(testing::uniqueService("shm-only-a"));
+    Node b(testing::uniqueService("shm-only-b"));
+    const std::string t = testing::uniqueTopic("shm-only");
+    auto w = a.makeWriter<rotamag::msg::VelocityCommandPubSubType>(t, "command");
+    auto r = b.makeReader<rotamag::msg::VelocityCommandPubSubType>(t, "command");
+    ASSERT_TRUE(w->waitForMatch(5s));
+    rotamag::msg::VelocityCommand v;
+    ASSERT_TRUE(w->write(v));
+    ASSERT_TRUE(r->waitForSample(5s).has_value());
+    // Fast DDS 2.9.1 leaves open the unbound AF_INET socket IPFinder::getAllMACAddress makes for its ioctls (GUID
+    // generation; no address, never sent on). What must not exist is a socket with an address: one in /proc/net/*
+    // or one getsockname shows bound to a port.
+    int udp_sockets = 0;
+    const auto offenders = nonLoopbackSockets(preexisting, &udp_sockets);
+    EXPECT_EQ(udp_sockets, 0);
+    EXPECT_TRUE(offenders.empty()) << offenders.front();
+    int bound = 0;
+    for (const auto& [fd, inode] : socketFds()) {
+      if (preexisting.count(inode)) continue;
+      sockaddr_storage ss{};
+      socklen_t len = sizeof(ss);
+      if (getsockname(fd, reinterpret_cast<sockaddr*>(&ss), &len) != 0) continue;
+      if (ss.ss_family == AF_INET && reinterpret_cast<sockaddr_in&>(ss).sin_port != 0) ++bound;
+      if (ss.ss_family == AF_INET6 && reinterpret_cast<sockaddr_in6&>(ss).sin6_port != 0) ++bound;
+    }
+    EXPECT_EQ(bound, 0) << "IP sockets bound by two default participants";
+  }
+}
+
+// With the opt-in rotamag.participant.udp_loopback profile every UDP socket is on 127.0.0.1, and no multicast group
+// is joined.
 TEST_F(LocalityTest, EveryUdpSocketIsOnLoopbackAndNoMulticastIsJoined) {
+  ::setenv("ROTAMAG_DDS_PARTICIPANT_PROFILE", "rotamag.participant.udp_loopback", 1);
   const auto igmp_before = igmpMemberships();
   std::set<unsigned long> preexisting;
   for (const auto& [fd, inode] : socketFds()) preexisting.insert(inode);

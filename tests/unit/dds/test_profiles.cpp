@@ -53,8 +53,30 @@ TEST_F(ProfilesTest, DefaultFileIsTheShippedOne) {
   EXPECT_EQ(participantProfile(), "rotamag.participant.lab");
 }
 
-TEST_F(ProfilesTest, DefaultParticipantStaysOnLoopback) {
+// The default is shared memory only, discovery included: no UDP transport, no locator lists (the SHM transport's
+// own discovery and user ports), so no socket and no packet (LocalityTest.DefaultParticipantsOpenNoSocket).
+TEST_F(ProfilesTest, DefaultParticipantIsSharedMemoryOnly) {
   const auto q = participant("rotamag.participant");
+  EXPECT_FALSE(q.transport().use_builtin_transports);
+  ASSERT_EQ(q.transport().user_transports.size(), 1u);
+  auto shm = transport<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(q);
+  ASSERT_NE(shm, nullptr);
+  EXPECT_GE(shm->segment_size(), 4u * 1024u * 1024u);  // several 1.2 MB frames
+  EXPECT_EQ(transport<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(q), nullptr);
+  const auto& b = q.wire_protocol().builtin;
+  EXPECT_EQ(b.discovery_config.discoveryProtocol, eprosima::fastrtps::rtps::DiscoveryProtocol_t::SIMPLE);
+  EXPECT_TRUE(b.metatrafficMulticastLocatorList.empty());
+  EXPECT_TRUE(b.metatrafficUnicastLocatorList.empty());
+  EXPECT_TRUE(b.initialPeersList.empty());
+  EXPECT_TRUE(q.wire_protocol().default_unicast_locator_list.empty());
+  EXPECT_TRUE(q.wire_protocol().default_multicast_locator_list.empty());
+  EXPECT_EQ(b.discovery_config.leaseDuration.seconds, 3);
+  EXPECT_EQ(b.discovery_config.leaseDuration_announcementperiod.seconds, 1);
+}
+
+// The opt-in loopback profile (the default before stop 19): SHM plus UDPv4 on 127.0.0.1 only, unicast discovery.
+TEST_F(ProfilesTest, UdpLoopbackParticipantStaysOnLoopback) {
+  const auto q = participant("rotamag.participant.udp_loopback");
   EXPECT_FALSE(q.transport().use_builtin_transports);
   auto shm = transport<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(q);
   ASSERT_NE(shm, nullptr);

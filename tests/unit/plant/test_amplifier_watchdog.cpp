@@ -50,6 +50,18 @@ TEST(AmplifierWatchdog, SilenceTripsToZeroAtTheTimeout) {
   EXPECT_EQ(sim.faultFlags() & kFaultAmplifierWatchdog, 0u);
 }
 
+// An output step that the trip cuts in two is still one step in the statistics (it was counted twice).
+TEST(AmplifierWatchdog, ASplitStepCountsOnce) {
+  const double timeout = 0.0505;  // inside the 51st 1 ms step
+  const PlantModel model(plantWithTimeout(timeout));
+  PlantSimulator sim(model);
+  sim.setCommand(kCurrent, Vec3::Zero(), true);
+  const long before = sim.stats().steps;
+  for (int i = 0; i < 100; ++i) sim.step();
+  EXPECT_NE(sim.faultFlags() & kFaultAmplifierWatchdog, 0u);  // the trip did fall inside a step
+  EXPECT_EQ(sim.stats().steps - before, 100);
+}
+
 TEST(AmplifierWatchdog, TripsBeforeALongerStreamedScheduleEnds) {
   const double timeout = 0.03;
   const PlantModel model(plantWithTimeout(timeout));

@@ -253,13 +253,18 @@ void PlantSimulator::step() { advance(model_.config().integration.step); }
 
 void PlantSimulator::advance(double dt) {
   if (!(dt > 0.0)) return;
+  integrate(dt);
+  ++stats_.steps;  // one output step, however many pieces integrate() cut it into
+}
+
+void PlantSimulator::integrate(double dt) {
   // The amplifiers' watchdog trips inside this step: integrate up to it, restart CVODE on the jump of i_ref.
   const double trip = model_.amplifierWatchdogTrip(inputs_);
   if (trip > t_ + 1e-9 && trip < t_ + dt - 1e-9) {
     const double t_end = t_ + dt;
-    advance(trip - t_);
+    integrate(trip - t_);
     need_reinit_ = true;
-    advance(t_end - t_);
+    integrate(t_end - t_);
     return;
   }
   double* y = N_VGetArrayPointer(cv_->y);
@@ -281,7 +286,6 @@ void PlantSimulator::advance(double dt) {
     y = N_VGetArrayPointer(cv_->y);
   }
   t_ = t_end;
-  ++stats_.steps;
 
   // i^2 t thermal model of each amplifier (a slow state, updated per step); the limit holds for the next step.
   for (int c = 0; c < CoilSystem::kChannels; ++c) {

@@ -100,6 +100,8 @@ class PlantSimulator {
   long integratorFailures() const { return stats_.integrator_failures; }
 
  private:
+  // advance() without the step count: the pieces of one output step cut at an amplifier-watchdog trip.
+  void integrate(double dt);
   struct Cvode;  // SUNDIALS objects (kept out of this header)
   friend struct Cvode;
 
