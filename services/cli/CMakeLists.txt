@@ -15,7 +15,7 @@ target_link_libraries(rotamag_teleop_lib PUBLIC rotamag_core rotamag_config yaml
 
 add_executable(rotamag main.cpp teleop_command.cpp dds_experiment.cpp monitor_commands.cpp dds_introspect.cpp
                raw_sample_type.cpp raw_topic_reader.cpp topic_echo.cpp topic_hz.cpp topic_list.cpp stats_command.cpp
-               record_commands.cpp record_command.cpp record_types.cpp replay_command.cpp replay_rules.cpp export_command.cpp)
+               record_commands.cpp record_command.cpp record_types.cpp replay_command.cpp replay_rules.cpp replay_types.cpp export_command.cpp)
 target_link_libraries(rotamag PRIVATE rotamag_cli_lib rotamag_teleop_lib rotamag_dds rotamag_camera rotamag_record
                       CLI11::CLI11 spdlog::spdlog)
 target_compile_definitions(rotamag PRIVATE ROTAMAG_VERSION="${PROJECT_VERSION}")

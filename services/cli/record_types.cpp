@@ -40,12 +40,19 @@ std::vector<char> unhex(const std::string& s, const char* key) {
   return out;
 }
 
+// Fast CDR skips its alignment padding without writing it, and a FastBuffer that grows is realloc'd memory: the
+// padding bytes would be whatever the heap held, and the same type's metadata would differ from one recording to
+// the next. So: once to learn the length, then again into zeroed memory of that length.
 template <class F>
 std::string serialized(F&& write) {
-  fcdr::FastBuffer buffer;  // grows as needed
+  fcdr::FastBuffer sizing;  // grows as needed
+  fcdr::Cdr measure(sizing, fcdr::Cdr::LITTLE_ENDIANNESS, fcdr::Cdr::DDS_CDR);
+  write(measure);
+  std::vector<char> zeroed(measure.getSerializedDataLength(), 0);
+  fcdr::FastBuffer buffer(zeroed.data(), zeroed.size());
   fcdr::Cdr cdr(buffer, fcdr::Cdr::LITTLE_ENDIANNESS, fcdr::Cdr::DDS_CDR);
   write(cdr);
-  return hex(buffer.getBuffer(), cdr.getSerializedDataLength());
+  return hex(zeroed.data(), cdr.getSerializedDataLength());
 }
 
 const std::string& required(const std::map<std::string, std::string>& m, const char* key) {
@@ -110,6 +117,7 @@ RecordedType recordedTypeFrom(const std::map<std::string, std::string>& metadata
       i.deserialize(cdr);
       o.deserialize(cdr);
       if (!r.library.add(i, o)) throw std::invalid_argument("a type object that is not complete");
+      r.objects.emplace_back(i, o);
     }
   } catch (const fcdr::exception::Exception& e) {
     throw std::invalid_argument(std::string("channel metadata '") + kTypeObjectsKey + "' of '" + r.type_name +

@@ -6,8 +6,11 @@
 // QoS the recorder matched. docs/recording.md "Channels".
 #include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <fastrtps/types/TypeIdentifier.h>
+#include <fastrtps/types/TypeObject.h>
 
 #include "rotamag/dds/type_library.h"
 
@@ -24,6 +27,8 @@ struct RecordedType {
   std::string type_name;
   eprosima::fastrtps::types::TypeIdentifier id;
   rotamag::dds::TypeLibrary library;  // complete for `id`
+  // The same complete TypeObjects as stored, each with its identifier (what `rotamag replay` announces).
+  std::vector<std::pair<eprosima::fastrtps::types::TypeIdentifier, eprosima::fastrtps::types::TypeObject>> objects;
   bool reliable = false;
   bool transient_local = false;
 };

@@ -20,9 +20,11 @@
 #include "raw_sample_type.h"
 #include "record_types.h"
 #include "replay_rules.h"
+#include "replay_types.h"
 #include "rotamag/dds/node.h"
 #include "rotamag/dds/topic_ownership.h"
 #include "rotamag/dds/topic_timing.h"
+#include "rotamag/msg/all_type_objects.h"
 #include "rotamag/record/mcap_reader.h"
 
 namespace rotamag::cli {
@@ -44,13 +46,18 @@ struct ReplayChannel {
   uint64_t count = 0;
   fdds::Topic* dds_topic = nullptr;
   fdds::DataWriter* writer = nullptr;
+  AnnouncedType announced = AnnouncedType::kRecorded;
 };
 
 // One participant on the replay domain with the project's profile; deletes everything it made.
 class ReplayParticipant {
  public:
   explicit ReplayParticipant(int domain) {
-    defuseUndefinedElementCrash();  // the services' readers announce TypeObjects with sequences of structs
+    // The compiled TypeObjects, as in every service (rotamag/dds/node.cpp): replayed rotamag types are announced
+    // from them (replay_types.h), and Fast DDS 2.9 does not crash on readers whose types have sequences of structs
+    // (eProsima/Fast-DDS #3296); the defuse is for such types that are not rotamag's.
+    rotamag::msg::registerAllTypeObjects();
+    defuseUndefinedElementCrash();
     const std::string file = rotamag::dds::profilesFile();
     auto* factory = fdds::DomainParticipantFactory::get_instance();
     if (factory->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK) {
@@ -62,6 +69,8 @@ class ReplayParticipant {
       throw std::runtime_error("DDS participant profile '" + profile + "' not found in '" + file + "'");
     }
     qos.name("rotamag-replay");
+    // TypeLookup server, as every service: `rotamag echo` asks it for the types nested in a replayed topic's type.
+    qos.wire_protocol().builtin.typelookup_config.use_server = true;
     participant_ = factory->create_participant(domain, qos);
     if (participant_ == nullptr) throw std::runtime_error("cannot join DDS domain " + std::to_string(domain));
     publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
@@ -73,7 +82,9 @@ class ReplayParticipant {
   }
 
   void open(ReplayChannel& c) {
-    fdds::TypeSupport ts(new RawSampleType(c.type.type_name, static_cast<uint32_t>(c.max_size + 64)));
+    auto* raw = new RawSampleType(c.type.type_name, static_cast<uint32_t>(c.max_size + 64));
+    fdds::TypeSupport ts(raw);  // owns it
+    c.announced = announceRecordedType(c.type, *raw);
     if (ts.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
       throw std::runtime_error("cannot register type '" + c.type.type_name + "' for '" + c.topic + "'");
     }
@@ -191,6 +202,12 @@ int runReplay(const ReplayOptions& o) {
             << o.rate << "x" << (skipped.empty() ? "" : "; not replayed:");
   for (const auto& s : skipped) std::cerr << " " << s;
   std::cerr << std::endl;
+  for (const auto& [id, c] : channels) {
+    std::cerr << "rotamag replay: " << c.topic << " as " << c.type.type_name
+              << (c.announced == AnnouncedType::kCompiled ? " (rotamag's compiled TypeObject)"
+                                                          : " (the recording's TypeObject: not rotamag's compiled type)")
+              << std::endl;
+  }
   // Let the services' readers match (discovery announces every 1 s in the project's profiles).
   rotamag::dds::shutdown::waitFor(std::chrono::milliseconds(static_cast<int64_t>(o.match_wait_s * 1000)));
 

@@ -1,8 +1,9 @@
 #pragma once
 // `rotamag replay FILE`: a recording published again at its original pace (log times, scaled by --rate), each
 // sample's bytes and source time stamp as recorded, on its own domain (replay_rules.h), with the project's QoS
-// roles, so the localization or the planner runs against yesterday's experiment. Types are announced by name
-// (rotamag's services match by type name, docs/dds.md "Type lookup"). docs/recording.md "Replay".
+// roles, so the localization or the planner runs against yesterday's experiment. Each writer announces the recorded
+// type (name, TypeIdentifier, TypeObject; TypeLookup for nested types: replay_types.h), so DDS tools on the replay
+// domain see the types as on the recorded one. docs/recording.md "Replay rules".
 #include <optional>
 #include <string>
 #include <vector>

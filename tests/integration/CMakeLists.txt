@@ -225,6 +225,16 @@ if(TARGET rotamag-localization)
                        integration_record_replay.RecordReplay.ReplayedPosesReproduceThePlannerSetpoints PROPERTIES
                        RESOURCE_LOCK stack)
 endif()
+# A replayed topic announces the recorded type: echo and a second recorder on the replay domain (the next one).
+add_executable(integration_replay_types replay_types_test.cpp)
+target_link_libraries(integration_replay_types PRIVATE rotamag_test_support rotamag_record GTest::gtest_main
+                      nlohmann_json::nlohmann_json)
+target_compile_definitions(integration_replay_types PRIVATE ROTAMAG_MCAP_READER_DIR="${ROTAMAG_MCAP_READER_DIR}")
+add_dependencies(integration_replay_types rotamag)
+rotamag_integration_test(integration_replay_types ReplayTypes.EchoAndASecondRecordSeeTheRecordedTypes)
+math(EXPR ROTAMAG_INTEGRATION_DOMAIN "${ROTAMAG_INTEGRATION_DOMAIN} + 1")  # the replay's domain
+set_tests_properties(integration_replay_types.ReplayTypes.EchoAndASecondRecordSeeTheRecordedTypes PROPERTIES
+                     FIXTURES_REQUIRED mcap_reader RESOURCE_LOCK stack)
 
 # Operator at the rig (issue 11): command acknowledgements from the planner and both drives, and teleop from a
 # recorded gamepad stream. The coil stacks take turns with the other stacks (RESOURCE_LOCK stack).
