@@ -1,7 +1,8 @@
 #pragma once
 // A type-erased TopicDataType: a reader of it matches any writer whose type has the given name and keeps each
 // sample's serialized bytes (encapsulation header included) for the CDR decoder (rotamag/dds/cdr_decode.h).
-// It sends neither TypeObject nor TypeInformation, so matching is by type name alone (docs/dds.md "Type lookup").
+// It sends neither TypeObject nor TypeInformation, so matching is by type name alone (docs/dds.md "Type lookup"),
+// unless its user sets them: `rotamag replay` announces the recorded type (replay_types.h).
 #include <cstdint>
 #include <string>
 #include <vector>

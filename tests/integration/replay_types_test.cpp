@@ -7,6 +7,9 @@
 //      @foxglove/omgidl-serialization, decoding from the recorded omgidl schema) reads from the first recording;
 //  (b) a second `rotamag record` of the replay stores the same schema, type name, TypeIdentifier, TypeObjects and
 //      QoS flags per channel, and the same messages (bytes and publish times), as the first recording.
+// The replayed file also carries the goals a second time under a type name rotamag was not built with (a lab's
+// own type: its channel as `rotamag record` writes one, without omgidl schema), which the replay announces from the
+// recording's TypeObjects instead of the compiled ones; echo and the second recorder see that one the same way.
 // Before the fix the replay's writers announced no TypeObject: echo gave up ("announce no TypeObject nor
 // TypeInformation") and the second recorder recorded nothing.
 #include <chrono>
@@ -25,6 +28,7 @@
 #include "rotamag/dds/node.h"
 #include "rotamag/msg/devicePubSubTypes.h"
 #include "rotamag/record/mcap_reader.h"
+#include "rotamag/record/mcap_writer.h"
 #include "support/service_process.h"
 
 namespace {
@@ -69,10 +73,41 @@ const char* kTopics[] = {rotamag::dds::topic::kVelocityCommand, rotamag::dds::to
                          rotamag::dds::topic::kDevicePose};
 constexpr int kSamples = 5;
 
-std::vector<std::string> recordArgs(const std::string& file) {
+// The goals once more, as a lab type that is not in rotamag's IDL (added to the replayed file by the test).
+constexpr const char* kLabTopic = "rotamag/lab/goal";
+constexpr const char* kLabType = "lab::msg::PositionGoal";
+
+std::vector<std::string> recordArgs(const std::string& file, bool with_lab_topic) {
   std::vector<std::string> a{binDir() + "/rotamag", "record", "-o", file, "--topics"};
   for (const char* t : kTopics) a.push_back(t);
+  if (with_lab_topic) a.push_back(kLabTopic);
   return a;
+}
+
+// `from` again, and every goal a second time on kLabTopic as kLabType: same TypeObjects, bytes, times, no schema.
+void addLabChannel(const std::string& from, const std::string& to) {
+  rotamag::record::McapReader r(from);
+  rotamag::record::McapWriter w(to);
+  std::map<uint16_t, uint16_t> channel_of;  // `from` channel id -> `to` channel id
+  uint16_t goal_from = 0, lab = 0;
+  rotamag::record::McapMessage m;
+  while (r.next(m)) {
+    if (!channel_of.count(m.channel_id)) {
+      const auto& c = r.channels().at(m.channel_id);
+      const auto& sc = r.schemas().at(c.schema_id);
+      channel_of[m.channel_id] = w.addChannel(w.addSchema(sc.name, sc.encoding, sc.data), c.topic, c.message_encoding,
+                                              c.metadata);
+      if (c.topic == rotamag::dds::topic::kPositionGoal) {
+        auto md = c.metadata;
+        md["dds_type"] = kLabType;
+        goal_from = m.channel_id;
+        lab = w.addChannel(0, kLabTopic, c.message_encoding, md);
+      }
+    }
+    w.write(channel_of[m.channel_id], m.sequence, m.log_time, m.publish_time, m.data.data(), m.data.size());
+    if (m.channel_id == goal_from) w.write(lab, m.sequence, m.log_time, m.publish_time, m.data.data(), m.data.size());
+  }
+  w.close();
 }
 
 // Known values that are not short decimals (an exact round trip is asked for).
@@ -192,7 +227,7 @@ TEST(ReplayTypes, EchoAndASecondRecordSeeTheRecordedTypes) {
   auto goals = pub.makeWriter<msg::PositionGoalPubSubType>(rotamag::dds::topic::kPositionGoal, "command");
   auto poses = pub.makeWriter<msg::DevicePosePubSubType>(rotamag::dds::topic::kDevicePose, "stream");
   {
-    ServiceProcess recorder("record", recordArgs(first), ddsEnvironment(), scratch + "/record1.log");
+    ServiceProcess recorder("record", recordArgs(first, false), ddsEnvironment(), scratch + "/record1.log");
     for (const char* t : kTopics)
       ASSERT_TRUE(waitForLog(recorder.logPath(), std::string("recording '") + t + "'", 15s)) << recorder.logTail();
     ASSERT_TRUE(velocities->waitForMatch(5s) && goals->waitForMatch(5s) && poses->waitForMatch(5s));
@@ -209,11 +244,15 @@ TEST(ReplayTypes, EchoAndASecondRecordSeeTheRecordedTypes) {
   const Recording a = readRecording(first);
   for (const char* t : kTopics) ASSERT_EQ(a.messages.count(t) ? a.messages.at(t).size() : 0u, size_t{kSamples}) << t;
 
-  // 2. On the replay domain: echo (two topics) and a second recorder, then the replay, which waits 5 s for them to
+  const std::string replayed = scratch + "/replayed.mcap";
+  addLabChannel(first, replayed);
+
+  // 2. On the replay domain: echo (three topics) and a second recorder, then the replay, which waits 5 s for them to
   // learn the types and match before its first sample.
   auto env = ddsEnvironment();
   env["ROTAMAG_DOMAIN_ID"] = std::to_string(domainId() + 1);
-  const std::vector<std::string> echoed_topics{rotamag::dds::topic::kVelocityCommand, rotamag::dds::topic::kPositionGoal};
+  const std::vector<std::string> echoed_topics{rotamag::dds::topic::kVelocityCommand, rotamag::dds::topic::kPositionGoal,
+                                               kLabTopic};
   std::vector<std::unique_ptr<ServiceProcess>> echoes;
   for (size_t k = 0; k < echoed_topics.size(); ++k) {
     echoes.push_back(std::make_unique<ServiceProcess>(
@@ -221,14 +260,20 @@ TEST(ReplayTypes, EchoAndASecondRecordSeeTheRecordedTypes) {
                                          "--timeout", "15"},
         env, scratch + "/echo" + std::to_string(k) + ".log"));
   }
-  auto recorder2 = std::make_unique<ServiceProcess>("record", recordArgs(second), env, scratch + "/record2.log");
-  ServiceProcess replay("replay", {binDir() + "/rotamag", "replay", first, "--match-wait", "5"},
+  auto recorder2 = std::make_unique<ServiceProcess>("record", recordArgs(second, true), env, scratch + "/record2.log");
+  ServiceProcess replay("replay", {binDir() + "/rotamag", "replay", replayed, "--match-wait", "5"},
                         ddsEnvironment(), scratch + "/replay.log");
   ASSERT_TRUE(waitForExit(replay, 20s)) << slurp(replay.logPath());
   EXPECT_EQ(replay.stop(1.0), 0) << slurp(replay.logPath());
+  // rotamag's types from the compiled TypeObjects (TypeInformation included, as a live service sends), the lab's
+  // from the recording.
   for (const char* t : kTopics) {
-    EXPECT_NE(slurp(replay.logPath()).find(std::string(t) + " as "), std::string::npos) << slurp(replay.logPath());
+    EXPECT_NE(slurp(replay.logPath()).find(std::string(t) + " as rotamag::msg::"), std::string::npos) << slurp(replay.logPath());
   }
+  const std::string replay_log = slurp(replay.logPath());
+  EXPECT_EQ(replay_log.find("(the recording's TypeObject"), replay_log.rfind("(the recording's TypeObject")) << replay_log;
+  EXPECT_NE(slurp(replay.logPath()).find(std::string(kLabTopic) + " as " + kLabType + " (the recording's TypeObject"),
+            std::string::npos) << slurp(replay.logPath());
   for (auto& e : echoes) {
     EXPECT_TRUE(waitForExit(*e, 5s)) << e->logTail();
     EXPECT_EQ(e->stop(1.0), 0) << slurp(e->logPath());
@@ -240,11 +285,12 @@ TEST(ReplayTypes, EchoAndASecondRecordSeeTheRecordedTypes) {
   // (a) echo's JSON = the independent reader's decoding of the first recording, field by field; and the sent values.
   const std::string out = scratch + "/check.json", err = scratch + "/check.err";
   std::string cmd = "node '" + reader_dir + "/check_recording.mjs' '" + first + "'";
-  for (const auto& t : echoed_topics) cmd += " --dump " + t;
+  for (const auto& t : kTopics) cmd += " --dump " + std::string(t);
   ASSERT_EQ(std::system((cmd + " > '" + out + "' 2> '" + err + "'").c_str()), 0) << slurp(err);
   const json check = json::parse(slurp(out));
   for (size_t k = 0; k < echoed_topics.size(); ++k) {
-    const auto& dumped = check["channels"][echoed_topics[k]]["dumped"];
+    const std::string dumped_topic = echoed_topics[k] == kLabTopic ? rotamag::dds::topic::kPositionGoal : echoed_topics[k];
+    const auto& dumped = check["channels"][dumped_topic]["dumped"];
     const std::vector<json> echoed = echoedSamples(scratch + "/echo" + std::to_string(k) + ".log");
     ASSERT_EQ(dumped.size(), size_t{kSamples}) << echoed_topics[k];
     ASSERT_EQ(echoed.size(), size_t{kSamples}) << echoed_topics[k] << ": " << slurp(scratch + "/echo" + std::to_string(k) + ".log");
@@ -265,6 +311,18 @@ TEST(ReplayTypes, EchoAndASecondRecordSeeTheRecordedTypes) {
 
   // (b) the second recording: same schema, type and QoS per channel, same messages.
   const Recording b = readRecording(second);
+  ASSERT_TRUE(b.channels.count(kLabTopic)) << slurp(scratch + "/record2.log");
+  EXPECT_EQ(b.channels.at(kLabTopic).schema_id, 0);  // not in rotamag's IDL, as recorded live
+  EXPECT_EQ(b.channels.at(kLabTopic).metadata.at("dds_type"), kLabType);
+  for (const char* key : {"dds_type_identifier", "dds_type_objects", "dds_reliable", "dds_transient_local"}) {
+    EXPECT_EQ(b.channels.at(kLabTopic).metadata.at(key), a.channels.at(rotamag::dds::topic::kPositionGoal).metadata.at(key))
+        << key;
+  }
+  ASSERT_TRUE(b.messages.count(kLabTopic));
+  ASSERT_EQ(b.messages.at(kLabTopic).size(), size_t{kSamples});
+  for (int i = 0; i < kSamples; ++i) {
+    EXPECT_TRUE(b.messages.at(kLabTopic)[i].data == a.messages.at(rotamag::dds::topic::kPositionGoal)[i].data) << i;
+  }
   for (const char* t : kTopics) {
     SCOPED_TRACE(t);
     ASSERT_TRUE(b.channels.count(t)) << slurp(scratch + "/record2.log");
