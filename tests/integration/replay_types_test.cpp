@@ -265,15 +265,14 @@ TEST(ReplayTypes, EchoAndASecondRecordSeeTheRecordedTypes) {
                         ddsEnvironment(), scratch + "/replay.log");
   ASSERT_TRUE(waitForExit(replay, 20s)) << slurp(replay.logPath());
   EXPECT_EQ(replay.stop(1.0), 0) << slurp(replay.logPath());
-  // rotamag's types from the compiled TypeObjects (TypeInformation included, as a live service sends), the lab's
-  // from the recording.
-  for (const char* t : kTopics) {
-    EXPECT_NE(slurp(replay.logPath()).find(std::string(t) + " as rotamag::msg::"), std::string::npos) << slurp(replay.logPath());
-  }
+  // rotamag's types announced from the compiled TypeObjects, the lab's from the recording (replay_types.h).
   const std::string replay_log = slurp(replay.logPath());
+  for (const char* t : kTopics) {
+    EXPECT_NE(replay_log.find(std::string(t) + " as rotamag::msg::"), std::string::npos) << replay_log;
+  }
   EXPECT_EQ(replay_log.find("(the recording's TypeObject"), replay_log.rfind("(the recording's TypeObject")) << replay_log;
-  EXPECT_NE(slurp(replay.logPath()).find(std::string(kLabTopic) + " as " + kLabType + " (the recording's TypeObject"),
-            std::string::npos) << slurp(replay.logPath());
+  EXPECT_NE(replay_log.find(std::string(kLabTopic) + " as " + kLabType + " (the recording's TypeObject"),
+            std::string::npos) << replay_log;
   for (auto& e : echoes) {
     EXPECT_TRUE(waitForExit(*e, 5s)) << e->logTail();
     EXPECT_EQ(e->stop(1.0), 0) << slurp(e->logPath());
@@ -285,7 +284,7 @@ TEST(ReplayTypes, EchoAndASecondRecordSeeTheRecordedTypes) {
   // (a) echo's JSON = the independent reader's decoding of the first recording, field by field; and the sent values.
   const std::string out = scratch + "/check.json", err = scratch + "/check.err";
   std::string cmd = "node '" + reader_dir + "/check_recording.mjs' '" + first + "'";
-  for (const auto& t : kTopics) cmd += " --dump " + std::string(t);
+  for (const char* t : {rotamag::dds::topic::kVelocityCommand, rotamag::dds::topic::kPositionGoal}) cmd += " --dump " + std::string(t);
   ASSERT_EQ(std::system((cmd + " > '" + out + "' 2> '" + err + "'").c_str()), 0) << slurp(err);
   const json check = json::parse(slurp(out));
   for (size_t k = 0; k < echoed_topics.size(); ++k) {
