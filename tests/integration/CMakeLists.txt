@@ -171,6 +171,20 @@ if(TARGET rotamag-localization)
   endforeach()
 endif()
 
+# Fault matrix, the magnet rows (issue 12, docs/reliability.md): the paced magnet rig (plant, motor drive, planner
+# --realtime), the planner or the motor drive SIGKILLed while the magnet rolls the sphere; time to safe from the
+# samples' stamps, restart, defined state. ~15 s each; they take turns with the other stacks.
+if(TARGET rotamag-motor-drive)
+  add_executable(integration_magnet_faults magnet_faults_test.cpp)
+  target_link_libraries(integration_magnet_faults PRIVATE rotamag_test_support GTest::gtest_main)
+  add_dependencies(integration_magnet_faults rotamag-plant-sim rotamag-motor-drive rotamag-field-planner)
+  foreach(t MagnetFaults.PlannerKilledDuringRollDriveBrakesAndRetracts
+            MagnetFaults.DriveKilledDuringRollMagnetSpinsOnToTheRetractPoint)
+    rotamag_integration_test(integration_magnet_faults ${t})
+    set_tests_properties(integration_magnet_faults.${t} PROPERTIES RESOURCE_LOCK stack)
+  endforeach()
+endif()
+
 # Hot-standby field planner (issue 12, docs/reliability.md "Hot standby"): paced, takes turns with the stacks.
 if(TARGET rotamag-localization)
   add_executable(integration_hot_standby hot_standby_test.cpp)

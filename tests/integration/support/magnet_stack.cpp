@@ -45,19 +45,23 @@ MagnetStack::MagnetStack(MagnetStackOptions options) : opt_(std::move(options)) 
   } else {
     env["ROTAMAG_CLOCK"] = "wall";
   }
-  plant_ = std::make_unique<ServiceProcess>("plant", plant_argv, env, scratch_ + "/plant.log");
-  drive_ = std::make_unique<ServiceProcess>(
-      "motor_drive",
-      std::vector<std::string>{bin + "/rotamag-motor-drive", "--config", (config_dir / "motor_drive.yaml").string()},
-      env, scratch_ + "/motor_drive.log");
+  // Paced: the motor drive and the planner --realtime (SCHED_FIFO where permitted), as the coil stack runs its
+  // drive and planner, so a loaded machine does not trip the 80 ms watchdog falsely (docs/reliability.md).
+  const std::vector<std::string> realtime =
+      opt_.sim_clock ? std::vector<std::string>{} : std::vector<std::string>{"--realtime"};
+  argv_["plant"] = plant_argv;
+  argv_["drive"] = {bin + "/rotamag-motor-drive", "--config", (config_dir / "motor_drive.yaml").string()};
+  argv_["drive"].insert(argv_["drive"].end(), realtime.begin(), realtime.end());
+  argv_["planner"] = {bin + "/rotamag-field-planner", "--config",
+                      std::filesystem::path(opt_.planner_file).is_absolute()
+                          ? opt_.planner_file
+                          : (config_dir / opt_.planner_file).string()};
+  argv_["planner"].insert(argv_["planner"].end(), realtime.begin(), realtime.end());
+  env_ = env;
+  plant_ = std::make_unique<ServiceProcess>("plant", argv_["plant"], env, scratch_ + "/plant.log");
+  drive_ = std::make_unique<ServiceProcess>("motor_drive", argv_["drive"], env, scratch_ + "/motor_drive.log");
   if (opt_.start_planner)
-    planner_ = std::make_unique<ServiceProcess>(
-        "planner",
-        std::vector<std::string>{bin + "/rotamag-field-planner", "--config",
-                                 std::filesystem::path(opt_.planner_file).is_absolute()
-                                     ? opt_.planner_file
-                                     : (config_dir / opt_.planner_file).string()},
-        env, scratch_ + "/planner.log");
+    planner_ = std::make_unique<ServiceProcess>("planner", argv_["planner"], env, scratch_ + "/planner.log");
   if (opt_.start_localization)
     localization_ = std::make_unique<ServiceProcess>(
         "localization",
@@ -120,6 +124,18 @@ MagnetStack::~MagnetStack() {
   if (planner_) planner_->stop();
   if (drive_) drive_->stop();
   if (plant_) plant_->stop();
+}
+
+void MagnetStack::restart(const std::string& name) {
+  std::unique_ptr<ServiceProcess>* slot = name == "plant"     ? &plant_
+                                          : name == "drive"   ? &drive_
+                                          : name == "planner" ? &planner_
+                                                              : nullptr;
+  if (slot == nullptr || (name == "planner" && !opt_.start_planner))
+    throw std::invalid_argument("MagnetStack: cannot restart '" + name + "'");
+  if (*slot) (*slot)->stop();
+  const std::string log = scratch_ + "/" + name + ".restart" + std::to_string(++restarts_) + ".log";
+  *slot = std::make_unique<ServiceProcess>(name, argv_[name], env_, log);
 }
 
 double MagnetStack::now() {

@@ -7,6 +7,7 @@
 // Device poses: with `start_localization` the rig's localization tracks the device from the plant's cameras;
 // otherwise the test node relays the plant's ground truth as the device pose (planner and drive tested on their
 // own; the tracking of the rig's devices has its own tests).
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -29,7 +30,7 @@ struct MagnetStackOptions {
   std::string device_id = "sphere1";
   bool start_planner = true;
   bool start_localization = false;
-  bool sim_clock = true;
+  bool sim_clock = true;  // false: paced on the wall clock, the motor drive and the planner --realtime (as on a rig)
 };
 
 // One instant of the rig: the device's ground truth and the magnet's state of the same plant step.
@@ -54,6 +55,9 @@ class MagnetStack {
   ServiceProcess* plant() { return plant_.get(); }
   ServiceProcess* drive() { return drive_.get(); }
   ServiceProcess* planner() { return planner_.get(); }
+  // Starts "plant", "drive" or "planner" again with its command line (after a kill9(), say); the new log is
+  // <name>.restart<N>.log in the scratch folder.
+  void restart(const std::string& name);
   bool simulated() const { return clock_ && clock_->simulated(); }
   double now();
   void advance(double seconds);
@@ -73,6 +77,9 @@ class MagnetStack {
   MagnetStackOptions opt_;
   std::string scratch_;
   std::unique_ptr<ServiceProcess> plant_, drive_, planner_, localization_;
+  std::map<std::string, std::string> env_;
+  std::map<std::string, std::vector<std::string>> argv_;  // of each service, for restart()
+  int restarts_ = 0;
   std::unique_ptr<dds::Node> node_;
   std::unique_ptr<dds::ServiceClock> clock_;
   std::unique_ptr<dds::Writer<msg::MagnetTask>> task_;
