@@ -245,8 +245,14 @@ TEST(MagnetFaults, PlannerKilledDuringRollDriveBrakesAndRetracts) {
 
   const int64_t kill_ns = wallNs();
   s.planner()->kill9();
-  // The drive acts within 0.1 s; 0.6 s shows the magnet on its way.
-  sleepFor(0.6);
+  // The drive acts within 0.1 s; 0.6 s shows the magnet on its way (bounded wait: samples are timed by their stamps,
+  // so a late arrival at the test does not change the figures).
+  waitUntil(
+      [&] {
+        const auto m = rec.magnets();
+        return !m.empty() && m.back().stamp > kill_ns + 600'000'000;
+      },
+      5.0);
 
   int64_t last_setpoint = 0;
   for (const auto& r : rec.setpoints())
@@ -373,7 +379,12 @@ TEST(MagnetFaults, DriveKilledDuringRollMagnetSpinsOnToTheRetractPoint) {
 
   const int64_t kill_ns = wallNs();
   s.drive()->kill9();
-  sleepFor(0.8);
+  waitUntil(
+      [&] {
+        const auto m = rec.magnets();
+        return !m.empty() && m.back().stamp > kill_ns + 800'000'000;
+      },
+      5.0);
 
   int64_t last_command = 0;
   double last_rate = 0;
@@ -448,22 +459,36 @@ TEST(MagnetFaults, DriveKilledDuringRollMagnetSpinsOnToTheRetractPoint) {
       first_status = &d;
       break;
     }
-  // The magnet's speed from the new drive's first command on (the plant follows it: no jump after the first), over
-  // 20 ms (4 state periods): single 5 ms pairs show +-4 % from sub-ms offsets between a command's stamp and its
-  // first sample (0.0521 / 0.0479 m/s alternating at full speed), which the window averages out.
-  double max_speed = 0;
+  // The plant takes up the new drive's first command with a step (an ideal follower): its magnet goes from the safe
+  // motion's position to the retract point, where the new drive starts (the sim port measures nothing). The step
+  // is the largest 5 ms displacement after the restart (the motion under the drive's limits is 0.25 mm); from
+  // then on the magnet's speed, over 20 ms (4 state periods: single 5 ms pairs show +-4 % from sub-ms offsets
+  // between a command's stamp and its first sample, 0.0521 / 0.0479 m/s alternating at full speed).
   const auto after = rec.magnets();
-  for (std::size_t i = 4; i < after.size(); ++i)
-    if (after[i - 4].stamp > first.stamp + 10'000'000 && after[i].stamp > after[i - 4].stamp)
+  std::size_t taken = 0;
+  double step = 0;
+  for (std::size_t i = 1; i < after.size(); ++i)
+    if (after[i].arrival > before_restart && (after[i].position - after[i - 1].position).norm() > step) {
+      step = (after[i].position - after[i - 1].position).norm();
+      taken = i;
+    }
+  ASSERT_GT(taken, 0u) << s.logs();
+  const double step_to_retract = (after[taken - 1].position - kRetract).norm() - (after[taken].position - kRetract).norm();
+  const bool fresh_after_step = taken + 1 < after.size() && !(after[taken + 1].flags & kStale);
+  double max_speed = 0;
+  for (std::size_t i = taken + 4; i < after.size(); ++i)
+    if (after[i].stamp > after[i - 4].stamp)
       max_speed = std::max(max_speed, (after[i].position - after[i - 4].position).norm() /
                                           sec(after[i].stamp - after[i - 4].stamp));
   const std::string log = fileText(s.scratch() + "/drive.restart1.log");
   std::printf("[fault] magnet drive    roll  restarted: first command %.1f s after the restart, %.2g m from the "
               "retract point, spin %.3f rad/s; first status mode %d at_retract %d (%llu setpoints); over the sphere "
-              "again after %.1f s, magnet <= %.4f m/s\n",
+              "again after %.1f s; the plant's magnet stepped %.1f mm (%.1f mm towards the retract point) to the first command, "
+              "then moved at <= %.4f m/s\n",
               up, (first.position - kRetract).norm(), first.spin_rate, first_status ? int(first_status->mode) : -1,
               first_status ? int(first_status->at_retract) : -1,
-              first_status ? static_cast<unsigned long long>(first_status->accepted) : 0ULL, back, max_speed);
+              first_status ? static_cast<unsigned long long>(first_status->accepted) : 0ULL, back, step * 1e3,
+              step_to_retract * 1e3, max_speed);
   EXPECT_NE(log.find("retract [0, 0, 0.28], mode idle"), std::string::npos) << "the drive did not start idle\n" << log;
   // Its first command is at the retract point (or, if the planner's setpoints got there before the test's reader,
   // the start of the descent: <= 2 mm in the first 0.14 s at 0.2 m/s^2).
@@ -474,5 +499,7 @@ TEST(MagnetFaults, DriveKilledDuringRollMagnetSpinsOnToTheRetractPoint) {
     EXPECT_TRUE(first_status->at_retract);
   }
   EXPECT_GE(back, 0) << "the restarted drive did not follow the planner back over the sphere\n" << s.logs();
+  EXPECT_GE(step_to_retract, 0.99 * step - 1e-9) << "the restarted drive's first command is not towards the retract point";
+  EXPECT_TRUE(fresh_after_step) << "the plant still on the safe motion after the restarted drive's first command";
   EXPECT_LE(max_speed, kMaxSpeed * 1.02) << "the magnet moved faster than the drive's limit";
 }

@@ -1,5 +1,7 @@
 #include "magnet_stack.h"
 
+#include <sched.h>
+
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -10,6 +12,7 @@
 
 #include "rotamag/dds/msg_convert.h"
 #include "rotamag/magnet/axis_map.h"
+#include "rotamag/util/realtime.h"
 
 namespace rotamag::testing {
 
@@ -70,7 +73,19 @@ MagnetStack::MagnetStack(MagnetStackOptions options) : opt_(std::move(options)) 
         env, scratch_ + "/localization.log");
 
   for (const auto& [k, v] : env) setenv(k.c_str(), v.c_str(), 1);
+  // Paced, the test's participant is the measuring instrument: its receive threads (created with the participant,
+  // inheriting the creating thread's policy) run SCHED_FIFO below the drive (80) and the planner (60) where
+  // permitted, so a loaded machine does not starve the readers that time a fault (best-effort samples overwritten
+  // unseen). This thread goes back to normal scheduling at once: the services it forks later must not inherit it.
+  const bool observer_fifo = !opt_.sim_clock && [] {
+    std::string why;
+    return tryRealtime(40, why);
+  }();
   node_ = std::make_unique<dds::Node>("integration-test");
+  if (observer_fifo) {
+    sched_param normal{};
+    sched_setscheduler(0, SCHED_OTHER, &normal);
+  }
   clock_ = std::make_unique<dds::ServiceClock>(*node_);
   task_ = node_->makeWriter<msg::MagnetTaskPubSubType>(dds::topic::kMagnetTask, "command");
   if (!opt_.start_localization)
