@@ -462,8 +462,9 @@ TEST(MagnetFaults, DriveKilledDuringRollMagnetSpinsOnToTheRetractPoint) {
   // The plant takes up the new drive's first command with a step (an ideal follower): its magnet goes from the safe
   // motion's position to the retract point, where the new drive starts (the sim port measures nothing). The step
   // is the largest 5 ms displacement after the restart (the motion under the drive's limits is 0.25 mm); from
-  // then on the magnet's speed, over 20 ms (4 state periods: single 5 ms pairs show +-4 % from sub-ms offsets
-  // between a command's stamp and its first sample, 0.0521 / 0.0479 m/s alternating at full speed).
+  // then on the magnet's speed over 100 ms (20 state periods): a sample's position carries sub-ms offsets between
+  // a command's stamp and its first sample (single 5 ms pairs alternate 0.0521 / 0.0479 m/s at full speed, 20 ms
+  // windows reached 0.0511 m/s: ~20 um), 0.4 % over 100 ms; a 1 mm jump would show as +20 %.
   const auto after = rec.magnets();
   std::size_t taken = 0;
   double step = 0;
@@ -476,10 +477,10 @@ TEST(MagnetFaults, DriveKilledDuringRollMagnetSpinsOnToTheRetractPoint) {
   const double step_to_retract = (after[taken - 1].position - kRetract).norm() - (after[taken].position - kRetract).norm();
   const bool fresh_after_step = taken + 1 < after.size() && !(after[taken + 1].flags & kStale);
   double max_speed = 0;
-  for (std::size_t i = taken + 4; i < after.size(); ++i)
-    if (after[i].stamp > after[i - 4].stamp)
-      max_speed = std::max(max_speed, (after[i].position - after[i - 4].position).norm() /
-                                          sec(after[i].stamp - after[i - 4].stamp));
+  for (std::size_t i = taken + 20; i < after.size(); ++i)
+    if (after[i].stamp > after[i - 20].stamp)
+      max_speed = std::max(max_speed, (after[i].position - after[i - 20].position).norm() /
+                                          sec(after[i].stamp - after[i - 20].stamp));
   const std::string log = fileText(s.scratch() + "/drive.restart1.log");
   std::printf("[fault] magnet drive    roll  restarted: first command %.1f s after the restart, %.2g m from the "
               "retract point, spin %.3f rad/s; first status mode %d at_retract %d (%llu setpoints); over the sphere "
