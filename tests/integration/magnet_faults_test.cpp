@@ -287,10 +287,10 @@ TEST(MagnetFaults, PlannerKilledDuringRollDriveBrakesAndRetracts) {
   const double kill_to_act = sec(braked->stamp - kill_ns), setpoint_to_act = sec(braked->stamp - last_setpoint);
   std::printf("[fault] magnet planner  roll  watchdog %.2f s: drive acted %.3f s after SIGKILL (%.3f s after the last "
               "setpoint; seen at the test %.3f s), drive_status watchdog %.3f s (seen %.3f s), plant's spin below "
-              "half %.3f s (seen %.3f s)\n",
+              "half %.3f s (seen %.3f s; the magnet %.2f mm higher than while rolling)\n",
               kWatchdog, kill_to_act, setpoint_to_act, sec(braked->arrival - kill_ns), sec(watchdog->stamp - kill_ns),
               sec(watchdog->arrival - kill_ns), sec(plant_braked->stamp - kill_ns),
-              sec(plant_braked->arrival - kill_ns));
+              sec(plant_braked->arrival - kill_ns), (plant_braked->position.z() - magnet_before.z()) * 1e3);
   // The mechanism: the watchdog, counted from the last setpoint the drive got (never earlier), plus a tick and
   // the setpoint's transport; the paced stack's slack on top.
   EXPECT_GE(setpoint_to_act, kWatchdog);
