@@ -132,6 +132,15 @@ class Recorder {
   std::vector<MagnetRec> magnets() const { return copy(magnet_log_); }
   std::vector<SetpointRec> setpoints() const { return copy(setpoint_log_); }
   std::vector<msg::OperatorAck> acks() const { return copy(ack_log_); }
+  // For polling without copying the logs.
+  int64_t lastMagnetStamp() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return magnet_log_.empty() ? 0 : magnet_log_.back().stamp;
+  }
+  int64_t lastCommandArrival() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return command_log_.empty() ? 0 : command_log_.back().arrival;
+  }
 
  private:
   template <class T>
@@ -248,11 +257,7 @@ TEST(MagnetFaults, PlannerKilledDuringRollDriveBrakesAndRetracts) {
   // The drive acts within 0.1 s; 0.6 s shows the magnet on its way (bounded wait: samples are timed by their stamps,
   // so a late arrival at the test does not change the figures).
   waitUntil(
-      [&] {
-        const auto m = rec.magnets();
-        return !m.empty() && m.back().stamp > kill_ns + 600'000'000;
-      },
-      5.0);
+      [&] { return rec.lastMagnetStamp() > kill_ns + 600'000'000; }, 5.0);
 
   int64_t last_setpoint = 0;
   for (const auto& r : rec.setpoints())
@@ -380,11 +385,7 @@ TEST(MagnetFaults, DriveKilledDuringRollMagnetSpinsOnToTheRetractPoint) {
   const int64_t kill_ns = wallNs();
   s.drive()->kill9();
   waitUntil(
-      [&] {
-        const auto m = rec.magnets();
-        return !m.empty() && m.back().stamp > kill_ns + 800'000'000;
-      },
-      5.0);
+      [&] { return rec.lastMagnetStamp() > kill_ns + 800'000'000; }, 5.0);
 
   int64_t last_command = 0;
   double last_rate = 0;
@@ -437,13 +438,7 @@ TEST(MagnetFaults, DriveKilledDuringRollMagnetSpinsOnToTheRetractPoint) {
   // stopped) and brings the magnet down from there under its limits.
   const auto before_restart = wallNs();
   s.restart("drive");
-  const double up = waitUntil(
-      [&] {
-        for (const auto& c : rec.commands())
-          if (c.arrival > before_restart) return true;
-        return false;
-      },
-      20.0);
+  const double up = waitUntil([&] { return rec.lastCommandArrival() > before_restart; }, 20.0);
   ASSERT_GE(up, 0) << "the restarted drive never commanded\n" << s.logs();
   const double back = waitUntil([&] { return overTheDevice(s); }, 15.0);
   CommandRec first{};
