@@ -3,15 +3,15 @@
   rotamag Fast DDS 2.9 profiles (docs/dds.md explains every choice).
 
   Participants
-    rotamag.participant                  DEFAULT. Everything stays on this machine: shared memory only, discovery
-                                         included; no socket, no network traffic at all.
-    rotamag.participant.udp_loopback     OPT-IN. Shared memory plus UDPv4 bound to 127.0.0.1 only, discovery by
-                                         unicast initial peers on loopback (processes that cannot share /dev/shm;
-                                         then every process of the bench uses it).
+    rotamag.participant                  DEFAULT. Everything stays on this machine: shared memory plus UDPv4 bound
+                                         to 127.0.0.1 only, no multicast at all (discovery by unicast initial peers
+                                         on loopback).
+    rotamag.participant.shm_only         OPT-IN. Shared memory only, discovery included: no socket at all (faster;
+                                         worse recovery of a killed and restarted service, docs/dds.md).
     rotamag.participant.lab              OPT-IN. Lab network: SPDP multicast restricted to ONE interface (the
                                          whitelisted address below; edit it to your lab NIC's address).
     rotamag.participant.discovery_client OPT-IN. Discovery-server client (server: fastdds discovery -i 0 -l <ip> -p 11811).
-    rotamag.participant.secure           OPT-IN. rotamag.participant.udp_loopback with DDS-Security (docs/security.md).
+    rotamag.participant.secure           OPT-IN. rotamag.participant with DDS-Security (docs/security.md).
   Select one with ROTAMAG_DDS_PARTICIPANT_PROFILE=<name>; point at another file with ROTAMAG_DDS_PROFILES=<path>.
 
   Endpoints: rotamag.<role>.writer / rotamag.<role>.reader for role in command, setpoint, stream, state, frame.
@@ -62,43 +62,7 @@
 
     <!-- ===================================== participants ===================================== -->
 
-    <!-- DEFAULT: shared memory only, discovery included (the SHM transport's default metatraffic locators: the
-         domain's shared-memory discovery port). No socket at all: nothing of rotamag reaches any network, and each
-         sample crosses once (with UDP loopback beside SHM, Fast DDS 2.9.1 sent every same-host sample twice,
-         docs/dds.md "Default participant"). -->
     <participant profile_name="rotamag.participant" is_default_profile="true">
-      <rtps>
-        <useBuiltinTransports>false</useBuiltinTransports>
-        <userTransports>
-          <transport_id>rotamag.shm</transport_id>
-        </userTransports>
-        <builtin>
-          <discovery_config>
-            <discoveryProtocol>SIMPLE</discoveryProtocol>
-            <!-- A peer that dies without saying goodbye is dropped after 3 s; announcements every 1 s. -->
-            <leaseDuration>
-              <sec>3</sec>
-            </leaseDuration>
-            <leaseAnnouncement>
-              <sec>1</sec>
-            </leaseAnnouncement>
-            <!-- Quick start-up: 5 announcements 100 ms apart before settling on the 1 s period. -->
-            <initialAnnouncements>
-              <count>5</count>
-              <period>
-                <nanosec>100000000</nanosec>
-              </period>
-            </initialAnnouncements>
-          </discovery_config>
-        </builtin>
-      </rtps>
-    </participant>
-
-    <!-- OPT-IN: the pre-stop-19 default. Shared memory for user data PLUS UDPv4 bound to 127.0.0.1 (discovery by
-         unicast initial peers on loopback; Fast DDS 2.9.1 then sends every same-host sample over BOTH transports).
-         For processes that do not share /dev/shm (a container without ipc: host): every process of the bench must
-         then use this profile (it does not discover shared-memory-only participants). -->
-    <participant profile_name="rotamag.participant.udp_loopback">
       <rtps>
         <useBuiltinTransports>false</useBuiltinTransports>
         <userTransports>
@@ -143,6 +107,38 @@
               </udpv4>
             </locator>
           </initialPeersList>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- OPT-IN: shared memory only, discovery included (the SHM transport's default metatraffic locators: the
+         domain's shared-memory discovery port). No socket at all, and each sample crosses once: with UDP loopback
+         beside SHM (the default), Fast DDS 2.9.1 sends every same-host sample over both (docs/dds.md). NOT the
+         default: a SIGKILLed and restarted service recovers worse (seconds of lost samples, docs/dds.md). -->
+    <participant profile_name="rotamag.participant.shm_only">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>rotamag.shm</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>SIMPLE</discoveryProtocol>
+            <!-- A peer that dies without saying goodbye is dropped after 3 s; announcements every 1 s. -->
+            <leaseDuration>
+              <sec>3</sec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>1</sec>
+            </leaseAnnouncement>
+            <!-- Quick start-up: 5 announcements 100 ms apart before settling on the 1 s period. -->
+            <initialAnnouncements>
+              <count>5</count>
+              <period>
+                <nanosec>100000000</nanosec>
+              </period>
+            </initialAnnouncements>
+          </discovery_config>
         </builtin>
       </rtps>
     </participant>

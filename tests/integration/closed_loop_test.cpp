@@ -18,6 +18,10 @@ using namespace std::chrono_literals;
 
 namespace {
 
+// These lock-step stacks judge the loop's physics and kill nothing: the shared-memory-only profile (docs/dds.md
+// "rotamag.participant.shm_only": one copy of each sample, not SHM + UDP; bit-identical physics, ~25 % less wall).
+constexpr const char* kPhysicsProfile = "rotamag.participant.shm_only";
+
 struct LegResult {
   double max_cross_track = 0;   // [m]
   double speed = 0;             // [m/s]
@@ -57,6 +61,7 @@ bool waitCoilsAtZero(BenchStack& s, double timeout) {
 void runClosedLoop(double viscosity_scale, const std::string& name, const std::string& device_file = "",
                    bool fly_uturn = true, double hover_bound = 50e-6) {
   StackOptions o{name};
+  o.dds_profile = kPhysicsProfile;
   o.plant_viscosity_scale = viscosity_scale;
   o.device_file = device_file;
   o.measure_axis_response = !device_file.empty();  // the family: gains from each device's axis response

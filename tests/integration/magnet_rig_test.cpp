@@ -128,7 +128,7 @@ TEST(MagnetRig, TrajectoryDetourKeepsTheFieldAxisAndTheSpeed) {
   EXPECT_LT(s1.max_axis_error_deg, 0.5);
 }
 
-// Killing the planner: the motor drive's watchdog (0.5 s, motor_drive.yaml) starts its safe action — retract
+// Killing the planner: the motor drive's watchdog (0.08 s, motor_drive.yaml) starts its safe action — retract
 // while spinning, stop the spin only once far — and the magnet ends at the retract point, still.
 TEST(MagnetRig, PlannerKilledDriveRetracts) {
   MagnetStack stack({"magnet_rig_planner_killed"});
@@ -147,7 +147,7 @@ TEST(MagnetRig, PlannerKilledDriveRetracts) {
   }
   std::printf("planner killed: retracting after %.3f s of model time\n", retracting_after);
   ASSERT_GT(retracting_after, 0) << stack.logs();
-  EXPECT_LT(retracting_after, 0.5 + 0.2);  // the watchdog plus the status period and a setpoint's age
+  EXPECT_LT(retracting_after, 0.08 + 0.2);  // the watchdog plus the status period and a setpoint's age
   bool at_retract = false;
   for (int i = 0; i < 200 && !at_retract; ++i) {
     stack.advance(0.1);

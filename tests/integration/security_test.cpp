@@ -37,9 +37,7 @@ namespace rdds = rotamag::dds;
 namespace {
 
 constexpr const char* kSecure = "rotamag.participant.secure";
-// The intruder without a certificate speaks the secure profile's transports (SHM + UDP on 127.0.0.1) without its
-// security: the default profile is shared memory only and would never even discover the secure participants.
-constexpr const char* kPlain = "rotamag.participant.udp_loopback";
+constexpr const char* kPlain = "rotamag.participant";
 
 void run(const std::string& command) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -223,7 +221,7 @@ struct Intruder {
 
 std::vector<Intruder> intruders(const Credentials& c) {
   return {
-      {"no certificate (plain loopback profile)", [] { return nodeAs("intruder-plain", kPlain); }, true, "REJECTED"},
+      {"no certificate (default profile)", [] { return nodeAs("intruder-plain", kPlain); }, true, "REJECTED"},
       {"certificate of another CA (posing as coil-drive)",
        [c] { return nodeAs("intruder-rogue-ca", kSecure, c.rogue, "coil-drive"); }, true, "REJECTED"},
       {"lab certificate, permissions signed by another CA",

@@ -46,7 +46,7 @@ TEST(Stats, ReportsAKnownPublisher) {
   const std::string scratch = scratchDir("Stats.KnownPublisher");
   auto env = ddsEnvironment();
   env["ROTAMAG_DDS_STATISTICS"] = "1";
-  // UDP only, as between two hosts. With the opt-in udp_loopback profile (SHM + UDP on 127.0.0.1) Fast DDS 2.9 sends
+  // UDP only, as between two hosts. With the shipped loopback profile (SHM + UDP on 127.0.0.1) Fast DDS 2.9 sends
   // every sample to a same-host reader twice, over SHM and over UDP loopback (seen in a capture of lo: ~50 DATA/s
   // of this topic on UDP while SHM delivers them), so DATA_COUNT is twice the write rate there (docs/dds.md
   // "Statistics").

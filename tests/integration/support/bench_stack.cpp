@@ -135,6 +135,7 @@ BenchStack::BenchStack(StackOptions options) : opt_(std::move(options)) {
   }
 
   auto env = ddsEnvironment();
+  if (!opt_.dds_profile.empty()) env["ROTAMAG_DDS_PARTICIPANT_PROFILE"] = opt_.dds_profile;
   const std::string bin = binDir();
   std::vector<std::string> plant_argv{bin + "/rotamag-plant-sim", "--config", plant_yaml};
   if (opt_.sim_clock) {
@@ -199,6 +200,7 @@ BenchStack::BenchStack(StackOptions options) : opt_(std::move(options)) {
 BenchStack::~BenchStack() {
   clock_.reset();  // leaves the lock-step: the services run their shutdown in model time without the test
   node_.reset();
+  if (!opt_.dds_profile.empty()) unsetenv("ROTAMAG_DDS_PARTICIPANT_PROFILE");  // set for this process's node
   if (localization_) localization_->stop();
   if (standby_) standby_->stop();
   if (planner_) planner_->stop();

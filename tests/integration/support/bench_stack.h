@@ -48,6 +48,10 @@ struct StackOptions {
   // "test" applies its environment to this process's node.
   std::map<std::string, std::vector<std::string>> service_prefix;
   std::map<std::string, std::map<std::string, std::string>> service_env;
+  // A participant profile of deploy/dds/rotamag_profiles.xml for every process of the stack (this one, the
+  // services, the CLI it runs); empty = the shipped default. The lock-step physics stacks that kill nothing use
+  // "rotamag.participant.shm_only" (docs/dds.md: faster, the same physics; worse recovery after a kill).
+  std::string dds_profile;
 };
 
 struct TimedPosition {

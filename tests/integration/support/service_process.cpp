@@ -345,15 +345,11 @@ std::string udpOnlyProfiles() {
   std::stringstream text;
   text << in.rdbuf();
   std::string x = text.str();
-  const std::string shm_default = "<participant profile_name=\"rotamag.participant\" is_default_profile=\"true\">";
-  const size_t from = x.find(shm_default);
+  const std::string shm_only = "<participant profile_name=\"rotamag.participant.shm_only\">";
+  const size_t from = x.find(shm_only);
   const size_t to = from == std::string::npos ? from : x.find("</participant>", from);
-  if (to == std::string::npos) throw std::runtime_error("udpOnlyProfiles: no default participant in the shipped file");
+  if (to == std::string::npos) throw std::runtime_error("udpOnlyProfiles: no rotamag.participant.shm_only");
   x.erase(from, to + std::string("</participant>").size() - from);
-  const std::string udp = "<participant profile_name=\"rotamag.participant.udp_loopback\">";
-  const size_t at = x.find(udp);
-  if (at == std::string::npos) throw std::runtime_error("udpOnlyProfiles: no rotamag.participant.udp_loopback");
-  x.replace(at, udp.size(), shm_default);
   const std::regex shm_user("(<userTransports>\\s*)<transport_id>rotamag\\.shm</transport_id>");
   const std::string udp_only = std::regex_replace(x, shm_user, "$1");
   if (udp_only == x || std::regex_search(udp_only, shm_user)) throw std::runtime_error("udpOnlyProfiles: SHM not removed");

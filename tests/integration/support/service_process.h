@@ -79,10 +79,9 @@ std::string scratchDir(const std::string& test_name);
 // Every DDS participant in tests stays on this machine: the project profile (SHM + 127.0.0.1).
 std::map<std::string, std::string> ddsEnvironment();
 
-// The shipped profiles as seen from another host: no shared-memory transport anywhere. The default participant
-// (shared memory only) is dropped and the opt-in rotamag.participant.udp_loopback takes its name, so UDPv4 on
-// 127.0.0.1 with unicast discovery is what rotamag.participant means in the returned text. Throws if the shipped
-// file no longer has that shape.
+// The shipped profiles as seen from another host: the SHM transport taken out of every participant's user transports
+// (the descriptor stays defined, unused), and the opt-in shm_only participant, which would have none left, dropped.
+// Throws if the shipped file no longer has that shape.
 std::string udpOnlyProfiles();
 
 }  // namespace rotamag::testing

@@ -50,7 +50,7 @@ TEST(Domain, SkipsADomainWhosePortIsTaken) {
 }
 
 TEST(Domain, SkipsADomainWhoseSharedMemoryDiscoveryPortIsLocked) {
-  // The default profile binds no socket: a domain in use shows as the shared lock every participant holds on
+  // The shm_only profile binds no socket: a domain in use shows as the shared lock every participant holds on
   // /dev/shm/fastrtps_port<7400 + 250 d>_sl. Hold one on the PID's domain; the pick moves on.
   const int pid = 4343;
   const int first = 100 + pid % 100;

@@ -201,9 +201,9 @@ TEST(LocalityChecker, DetectsAWildcardBind) {
 
 class LocalityTest : public testing::DdsTest {};
 
-// The default profile is shared memory only: two participants that discover each other and exchange a sample open
-// no UDP socket at all.
-TEST_F(LocalityTest, DefaultParticipantsOpenNoSocket) {
+// The opt-in shm_only profile: two participants that discover each other and exchange a sample open no UDP socket.
+TEST_F(LocalityTest, ShmOnlyParticipantsOpenNoSocket) {
+  ::setenv("ROTAMAG_DDS_PARTICIPANT_PROFILE", "rotamag.participant.shm_only", 1);
   std::set<unsigned long> preexisting;
   for (const auto& [fd, inode] : socketFds()) preexisting.insert(inode);
   {
@@ -232,14 +232,11 @@ TEST_F(LocalityTest, DefaultParticipantsOpenNoSocket) {
       if (ss.ss_family == AF_INET && reinterpret_cast<sockaddr_in&>(ss).sin_port != 0) ++bound;
       if (ss.ss_family == AF_INET6 && reinterpret_cast<sockaddr_in6&>(ss).sin6_port != 0) ++bound;
     }
-    EXPECT_EQ(bound, 0) << "IP sockets bound by two default participants";
+    EXPECT_EQ(bound, 0) << "IP sockets bound by two shm_only participants";
   }
 }
 
-// With the opt-in rotamag.participant.udp_loopback profile every UDP socket is on 127.0.0.1, and no multicast group
-// is joined.
 TEST_F(LocalityTest, EveryUdpSocketIsOnLoopbackAndNoMulticastIsJoined) {
-  ::setenv("ROTAMAG_DDS_PARTICIPANT_PROFILE", "rotamag.participant.udp_loopback", 1);
   const auto igmp_before = igmpMemberships();
   std::set<unsigned long> preexisting;
   for (const auto& [fd, inode] : socketFds()) preexisting.insert(inode);

@@ -53,10 +53,10 @@ TEST_F(ProfilesTest, DefaultFileIsTheShippedOne) {
   EXPECT_EQ(participantProfile(), "rotamag.participant.lab");
 }
 
-// The default is shared memory only, discovery included: no UDP transport, no locator lists (the SHM transport's
-// own discovery and user ports), so no socket and no packet (LocalityTest.DefaultParticipantsOpenNoSocket).
-TEST_F(ProfilesTest, DefaultParticipantIsSharedMemoryOnly) {
-  const auto q = participant("rotamag.participant");
+// The opt-in shm_only profile: shared memory only, discovery included: no UDP transport, no locator lists (the SHM
+// transport's own discovery and user ports), so no socket and no packet (LocalityTest.ShmOnlyParticipantsOpenNoSocket).
+TEST_F(ProfilesTest, ShmOnlyParticipantIsSharedMemoryOnly) {
+  const auto q = participant("rotamag.participant.shm_only");
   EXPECT_FALSE(q.transport().use_builtin_transports);
   ASSERT_EQ(q.transport().user_transports.size(), 1u);
   auto shm = transport<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(q);
@@ -74,9 +74,8 @@ TEST_F(ProfilesTest, DefaultParticipantIsSharedMemoryOnly) {
   EXPECT_EQ(b.discovery_config.leaseDuration_announcementperiod.seconds, 1);
 }
 
-// The opt-in loopback profile (the default before stop 19): SHM plus UDPv4 on 127.0.0.1 only, unicast discovery.
-TEST_F(ProfilesTest, UdpLoopbackParticipantStaysOnLoopback) {
-  const auto q = participant("rotamag.participant.udp_loopback");
+TEST_F(ProfilesTest, DefaultParticipantStaysOnLoopback) {
+  const auto q = participant("rotamag.participant");
   EXPECT_FALSE(q.transport().use_builtin_transports);
   auto shm = transport<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(q);
   ASSERT_NE(shm, nullptr);
