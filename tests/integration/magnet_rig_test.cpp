@@ -129,7 +129,7 @@ TEST(MagnetRig, TrajectoryDetourKeepsTheFieldAxisAndTheSpeed) {
 }
 
 // Killing the planner: the motor drive's watchdog (0.08 s, motor_drive.yaml) starts its safe action — retract
-// while spinning, stop the spin only once far — and the magnet ends at the retract point, still.
+// (brake the spin, rise to the retract point: docs/drive.md "Safe state") — and the magnet ends there, still.
 TEST(MagnetRig, PlannerKilledDriveRetracts) {
   MagnetStack stack({"magnet_rig_planner_killed"});
   stack.waitReady();

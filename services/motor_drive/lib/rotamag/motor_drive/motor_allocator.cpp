@@ -209,14 +209,7 @@ double MotorAllocator::lawAngle() const {
 }
 
 double MotorAllocator::spinTarget(double dt) const {
-  // Retracting: keep the present rate until the magnet is at the retract point, then brake. A stopped magnet pulls
-  // hardest (ch.4, the force-safety paragraph before eq 22: increase the separation, or spin far above step-out):
-  // braking at the device's side would pull it for the whole way up. The plant's safe motion past a dead drive's
-  // stream does the same (docs/drive.md "Streamed output").
-  if (retracting_) {
-    const bool there = servo_.position() == config_.retract_position && servo_.velocity().isZero(0);
-    return there ? 0.0 : omega_;
-  }
+  if (retracting_) return 0.0;
   if (law_ != SpeedLaw::kLateralForce) return target_omega_;
   // ch.5 eq 3 about the signed axis: theta' = K_hat (1 + 3 cos^2 theta)^(3/2); even in theta, so the sign of
   // Omega only sets the direction. The rate over the coming step is eq 3 at the step's midpoint (explicit

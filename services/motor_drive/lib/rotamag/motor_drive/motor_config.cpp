@@ -69,9 +69,8 @@ double worstCaseRetractTime(const MotorDriveConfig& c) {
   }
   const double v = c.max_speed, a = c.max_acceleration;
   const double pose = v / a + trapezoidTime(far + v * v / (2 * a), v, a);
-  // The spin is held on the way and braked at the retract point (MotorAllocator::spinTarget): one after the other.
   const double spin = c.max_spin_rate / c.max_spin_acceleration;
-  return pose + spin;
+  return std::max(pose, spin);
 }
 
 void validate(const MotorDriveConfig& c, const std::string& src) {

@@ -61,8 +61,8 @@ struct MotorDriveConfig {
   drive::DriveCoreConfig coreConfig() const;
 };
 
-// Worst-case time [s] from anywhere in the workspace at full speed to retracted and stopped (trapezoid profile,
-// then the spin braking: the spin is held until the retract point).
+// Worst-case time [s] from anywhere in the workspace at full speed to retracted and stopped (trapezoid profile;
+// spin braking runs at the same time).
 double worstCaseRetractTime(const MotorDriveConfig& c);
 
 // Distance [m] from p to the device workspace box (0 inside).
