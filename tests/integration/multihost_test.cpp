@@ -156,7 +156,12 @@ void runThreeHosts(Discovery discovery, const std::string& name, int subnet) {
     // As ClosedLoop (closed_loop_test.cpp): hover in open loop, hold the localized position in closed loop, let the
     // integral settle, then judge 15 s of ground truth against the single-host bound of 50 um.
     const Vec3 p0 = holdWhereItIs(s, 3);
-    s.advance(12);
+    // The whole-packet capture ends once every stream of the closed loop has run for a few seconds (the RTPS checks
+    // below need discovery and > 20 DATA per stream): its dissection by tshark took ~70 s of each test's wall time.
+    // The headers capture (the leak check, the camera bytes) runs to the end.
+    s.advance(4);
+    full.stop();
+    s.advance(8);
     const auto hold = s.record(15.0);
     ASSERT_GT(hold.size(), 1000u) << s.logs();
     double sq = 0;
