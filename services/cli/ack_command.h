@@ -80,9 +80,22 @@ int sendAcknowledged(const char* topic, T& sample, const std::string& what, msg:
   const double deadline = secs() + w.timeout;
   AckOutcome outcome = AckOutcome::kPending;
   {
+    // Volatile and reliable, the command can still be lost in discovery's last moment: our writer has matched the
+    // service's reader, but that reader has not matched our writer yet, and drops it (seen under load: a stop
+    // answered, the next enable never read). Nobody answering for 1 s, the same command (same command_id) goes
+    // again; every answered command is idempotent for its responder (stop, enable, velocity, goal, cancel, magnet
+    // task; a path whose answer alone was lost would restart from its first waypoint).
+    double sent_at = secs();
     std::unique_lock<std::mutex> l(m);
-    while ((outcome = acks.outcome(secs(), readers, secs() >= deadline)) == AckOutcome::kPending)
+    while ((outcome = acks.outcome(secs(), readers, secs() >= deadline)) == AckOutcome::kPending) {
       cv.wait_for(l, std::chrono::milliseconds(20));
+      if (acks.answers().empty() && secs() - sent_at >= 1.0 && secs() < deadline) {
+        l.unlock();
+        writer->write(sample);
+        l.lock();
+        sent_at = secs();
+      }
+    }
   }
   // One answer: "accepted (field-planner)"; several (a stop read by two drives): one line each, then the verdict.
   const auto& answers = acks.answers();

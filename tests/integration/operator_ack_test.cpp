@@ -3,6 +3,7 @@
 // service it is meant for — the planner for velocity, goal, path and cancel (and the magnet planner for magnet
 // tasks), the coil drive and the motor drive for stop and enable — and `rotamag teleop` replaying a recorded
 // gamepad stream moves the simulated swimmer, its dead-man release stops it, and so does killing it (the lease).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -41,13 +42,16 @@ std::string readFile(const std::string& path) {
 }
 
 // Runs `rotamag args...` while `tick` lets the stack's time pass (the lock-step does not move without the
-// test); bounded: 60 s of wall time.
+// test); bounded: 60 s of wall time. Without a --timeout of the test's own, the answer may take up to 20 s of
+// wall time: the CLI's 2 s default is an operator's, and on a loaded machine the answer once took longer
+// (`no answer to the stop within 2 s` in a full -j3 run). The CLI returns as soon as it is answered.
 template <class Tick>
 CliResult runCli(const std::string& scratch, const std::vector<std::string>& args, Tick tick) {
   static int n = 0;
   const std::string log = scratch + "/cli" + std::to_string(++n) + ".log";
   std::vector<std::string> argv{binDir() + "/rotamag"};
   argv.insert(argv.end(), args.begin(), args.end());
+  if (std::find(args.begin(), args.end(), "--timeout") == args.end()) argv.insert(argv.end(), {"--timeout", "20"});
   ServiceProcess cli("cli", argv, ddsEnvironment(), log);
   const auto end = std::chrono::steady_clock::now() + 60s;
   while (cli.running() && std::chrono::steady_clock::now() < end) tick();
