@@ -61,6 +61,15 @@ TEST(MagnetDds, CommandsMoveTheMagnetAndItsStateIsPublished) {
     ASSERT_TRUE(command_writer->waitForMatch(5000ms));
     std::atomic<bool> done{false};
     std::thread drive([&] {
+      // Commands start once the plant has published its first state, so that sample is the configured pose
+      // (commands queued before run() would otherwise be applied before the first publish).
+      for (int i = 0; i < 5000 && !done; ++i) {
+        {
+          std::lock_guard<std::mutex> lock(mutex);
+          if (!states.empty()) break;
+        }
+        std::this_thread::sleep_for(1ms);
+      }
       msg::MagnetCommand c;
       c.position().x(pos.x());
       c.position().y(pos.y());
