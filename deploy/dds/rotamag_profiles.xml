@@ -294,7 +294,12 @@
          Resource limits: unkeyed topics (one instance); samples sized to the history so large types
          (CameraFrame) never preallocate the Fast DDS default of 100 samples. -->
 
-    <!-- command: reliable, volatile, keep-last 16. Operator commands, goals, drive control. -->
+    <!-- command: reliable, transient-local, keep-last 16, writer lifespan 5 s. Operator commands, goals, drive
+         control, their acknowledgements. Transient-local because a volatile command was lost by a reader that the
+         writer had matched but that had not yet matched the writer (discovery's last moment): a transient-local
+         reader asks for it when it matches. Services drop samples written before they started
+         (Node::writtenBeforeStart), so a restarted service never acts on a command from a writer's history; the
+         lifespan bounds what a late recorder or echo gets. docs/dds.md "Operator commands". -->
     <data_writer profile_name="rotamag.command.writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
@@ -310,7 +315,8 @@
           <kind>RELIABLE</kind>
           <max_blocking_time><nanosec>100000000</nanosec></max_blocking_time>
         </reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <lifespan><duration><sec>5</sec></duration></lifespan>
         <data_sharing><kind>OFF</kind></data_sharing>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
@@ -334,7 +340,7 @@
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <times>

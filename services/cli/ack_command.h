@@ -50,8 +50,8 @@ int sendAcknowledged(const char* topic, T& sample, const std::string& what, msg:
               << " s (is the service running on domain " << node.domain() << "?)" << std::endl;
     return 3;
   }
-  // Volatile: a reader that matches after the write never gets the command (a stop the drive got but the planner
-  // did not). Discovery of the other readers finishes within moments of the first: wait until the count settles.
+  // Discovery of the other readers finishes within moments of the first: wait until the count settles, so that
+  // `readers` below counts them (the verdict waits for their answers; a late one still gets the command).
   for (int n = writer->matched(); secs() < w.match_timeout;) {
     std::this_thread::sleep_for(std::chrono::milliseconds(250));
     const int now = writer->matched();
@@ -63,12 +63,16 @@ int sendAcknowledged(const char* topic, T& sample, const std::string& what, msg:
       std::cerr << "rotamag: DDS refused the " << what << std::endl;
       return 3;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // reliable delivery before the participant goes
+    // Delivered to every matched reader (each acknowledges it at the protocol level) before the participant goes.
+    if (!writer->waitForAcknowledgments(std::chrono::milliseconds(static_cast<int>(w.timeout * 1000)))) {
+      std::cerr << "rotamag: the " << what << " was sent, but not every reader confirmed receiving it within "
+                << w.timeout << " s" << std::endl;
+    }
     std::cout << "sent " << what << " (no answer awaited)" << std::endl;
     return 0;
   }
-  // The answer comes back on another topic: its writer must have matched too, or a volatile answer is lost. A
-  // service that never answers (built before acknowledgements) still gets the command; the operator is told.
+  // The answer comes back on another topic (transient-local too: an answer written before our reader matched its
+  // writer still arrives). A service that never answers still gets the command; the operator is told.
   const double ack_match = std::min(w.match_timeout, w.timeout);
   if (reader->waitForMatch(std::chrono::milliseconds(static_cast<int>(ack_match * 1000))))
     std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the other readers' answer writers
@@ -80,23 +84,19 @@ int sendAcknowledged(const char* topic, T& sample, const std::string& what, msg:
   const double deadline = secs() + w.timeout;
   AckOutcome outcome = AckOutcome::kPending;
   {
-    // Volatile and reliable, the command can still be lost in discovery's last moment: our writer has matched the
-    // service's reader, but that reader has not matched our writer yet, and drops it (seen under load: a stop
-    // answered, the next enable never read). Nobody answering for 1 s, the same command (same command_id) goes
-    // again; every answered command is idempotent for its responder (stop, enable, velocity, goal, cancel, magnet
-    // task; a path whose answer alone was lost would restart from its first waypoint).
-    double sent_at = secs();
+    // Reliable and transient-local: a reader our writer has matched but that has not yet matched our writer (the
+    // last moment of discovery; seen under load) drops the first copy and asks for it once it matches. So the
+    // command is written once: a second copy would be applied twice (a path would restart from its first waypoint).
     std::unique_lock<std::mutex> l(m);
-    while ((outcome = acks.outcome(secs(), readers, secs() >= deadline)) == AckOutcome::kPending) {
+    while ((outcome = acks.outcome(secs(), readers, secs() >= deadline)) == AckOutcome::kPending)
       cv.wait_for(l, std::chrono::milliseconds(20));
-      if (acks.answers().empty() && secs() - sent_at >= 1.0 && secs() < deadline) {
-        l.unlock();
-        writer->write(sample);
-        l.lock();
-        sent_at = secs();
-      }
-    }
   }
+  // The deciding answer can come before every reader has the command (a stop the drive answered while the planner's
+  // reader was still matching our writer): transient-local, that reader gets it when it matches, as long as this
+  // writer lives. Stay until every matched reader acknowledged it at the protocol level, bounded by --timeout.
+  if (!writer->waitForAcknowledgments(std::chrono::milliseconds(static_cast<int>(std::max(0.1, w.timeout) * 1000))))
+    std::cerr << "rotamag: not every reader of " << topic << " confirmed receiving the " << what << " within "
+              << w.timeout << " s" << std::endl;
   // One answer: "accepted (field-planner)"; several (a stop read by two drives): one line each, then the verdict.
   const auto& answers = acks.answers();
   if (answers.size() > 1) std::cout << acks.report();

@@ -28,6 +28,10 @@ int replayDomain(std::optional<int> option, int environment_domain) {
 std::string replayRole(const std::string& t, bool reliable, bool transient_local) {
   if (t == topic::kCameraFrame) return "frame";
   if (isClockTopic(t)) return "clock";
+  // Operator commands and their answers are transient-local too, but keep-last 16 (a burst of commands), not 1.
+  if (t == topic::kVelocityCommand || t == topic::kPositionGoal || t == topic::kMagnetTask ||
+      t == topic::kDriveControl || t == topic::kOperatorAck)
+    return "command";
   if (transient_local) return "state";
   if (t == topic::kFieldSetpoint || t == topic::kMagnetSetpoint) return "setpoint";
   return reliable ? "command" : "stream";

@@ -17,8 +17,8 @@ bool isClockTopic(const std::string& topic);
 int replayDomain(std::optional<int> option, int environment_domain);
 
 // The project QoS role (rotamag/dds/node.h) a replayed topic's writer takes, from the recorded writers' QoS:
-// frames "frame", transient-local "state", clock topics "clock", the setpoint topics "setpoint", other reliable
-// ones "command", the rest "stream". Readers of the services match it as they match the original writers.
+// frames "frame", clock topics "clock", operator commands and answers "command", other transient-local ones
+// "state", the setpoint topics "setpoint", other reliable ones "command", the rest "stream". Readers of the services match it as they match the original writers.
 std::string replayRole(const std::string& topic, bool reliable, bool transient_local);
 
 }  // namespace rotamag::cli

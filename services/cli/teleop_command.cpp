@@ -112,7 +112,9 @@ int runTeleop(const TeleopRun& run) {
     rc = 6;
   }
   if (clock.sim()) clock.sim()->leave();  // the plant no longer waits for this process
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the reliable protocol delivers the last command
+  // The last (zero) command reaches every matched planner before the participant goes: acknowledged, or 2 s.
+  if (!writer->waitForAcknowledgments(std::chrono::milliseconds(2000)))
+    spdlog::warn("rotamag teleop: not every reader acknowledged the last velocity command within 2 s");
   spdlog::info("rotamag teleop: {} velocity commands sent", ctrl->published());
   return rc;
 }

@@ -129,7 +129,8 @@ int runMagnetPlanner(const std::string& config_path) {
     dds::OperatorAckWriter acks(node, msg::RESPONDER_PLANNER);  // answers commands with a command_id (issue 11)
 
     auto task_reader = node.makeReader<msg::MagnetTaskPubSubType>(
-        dds::topic::kMagnetTask, "command", [&](const msg::MagnetTask& t, const auto&) {
+        dds::topic::kMagnetTask, "command", [&](const msg::MagnetTask& t, const auto& info) {
+          if (node.dropIfWrittenBeforeStart(info, "magnet task")) return;
           std::lock_guard<std::mutex> lock(mutex);
           const CommandResult r = planner.task(fromMsg(t), clk.nowNs(), sink);
           acks.answer(t.command_id(), t.enable() ? "magnet_task" : "magnet_cancel", r.accepted, r.reason);
@@ -145,8 +146,8 @@ int runMagnetPlanner(const std::string& config_path) {
           planner.magnetState(fromMsg(s.position()), clk.nowNs());
         });
     auto control_reader = node.makeReader<msg::DriveControlPubSubType>(
-        dds::topic::kDriveControl, "command", [&](const msg::DriveControl& c, const auto&) {
-          if (c.enable()) return;
+        dds::topic::kDriveControl, "command", [&](const msg::DriveControl& c, const auto& info) {
+          if (c.enable() || node.dropIfWrittenBeforeStart(info, "stop")) return;
           std::lock_guard<std::mutex> lock(mutex);
           planner.stopAll(sink);
         });

@@ -144,7 +144,8 @@ int run(int argc, char** argv) {
     dds::OperatorAckWriter acks(node, msg::RESPONDER_PLANNER);  // answers commands with a command_id (issue 11)
 
     auto velocity_reader = node.makeReader<msg::VelocityCommandPubSubType>(
-        dds::topic::kVelocityCommand, "command", [&](const msg::VelocityCommand& cmd, const auto&) {
+        dds::topic::kVelocityCommand, "command", [&](const msg::VelocityCommand& cmd, const auto& info) {
+          if (node.dropIfWrittenBeforeStart(info, "velocity command")) return;
           std::lock_guard<std::mutex> lock(mutex);
           const CommandResult r = planner.velocityCommand(cmd.device_id().to_string(), fromMsg(cmd.velocity()), sink,
                                                           {cmd.timeout(), clk.nowNs()});
@@ -161,7 +162,8 @@ int run(int argc, char** argv) {
           }
         });
     auto goal_reader = node.makeReader<msg::PositionGoalPubSubType>(
-        dds::topic::kPositionGoal, "command", [&](const msg::PositionGoal& g, const auto&) {
+        dds::topic::kPositionGoal, "command", [&](const msg::PositionGoal& g, const auto& info) {
+          if (node.dropIfWrittenBeforeStart(info, "position goal")) return;
           std::lock_guard<std::mutex> lock(mutex);
           std::vector<GoalWaypoint> wps;
           wps.reserve(g.waypoints().size());
@@ -171,8 +173,8 @@ int run(int argc, char** argv) {
           acks.answer(g.command_id(), wps.empty() ? "cancel" : "goal", r.accepted, r.reason);
         });
     auto control_reader = node.makeReader<msg::DriveControlPubSubType>(
-        dds::topic::kDriveControl, "command", [&](const msg::DriveControl& c, const auto&) {
-          if (c.enable()) return;
+        dds::topic::kDriveControl, "command", [&](const msg::DriveControl& c, const auto& info) {
+          if (c.enable() || node.dropIfWrittenBeforeStart(info, "stop")) return;
           std::lock_guard<std::mutex> lock(mutex);
           planner.stopAll(sink);  // motion resumes only on a new command
         });

@@ -104,7 +104,8 @@ int run(int argc, char** argv) {
   rdds::OperatorAckWriter acks(node, msg::RESPONDER_DRIVE);  // answers stop / enable (issue 11)
   auto control_reader = node.makeReader<msg::DriveControlPubSubType>(
       rdds::topic::kDriveControl, "command",
-      [&inbox](const msg::DriveControl& m, const eprosima::fastdds::dds::SampleInfo&) {
+      [&inbox, &node](const msg::DriveControl& m, const eprosima::fastdds::dds::SampleInfo& info) {
+        if (node.dropIfWrittenBeforeStart(info, m.enable() ? "enable" : "stop")) return;
         inbox.pushControl(m.enable(), m.reason().to_string(), m.command_id());
       });
 

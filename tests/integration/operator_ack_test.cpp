@@ -194,11 +194,10 @@ TEST(OperatorAck, StopAndEnableAnsweredByTheCoilDrive) {
   EXPECT_EQ(enable.rc, 0) << enable.output;
   EXPECT_TRUE(contains(enable.output, "accepted (coil-drive)")) << enable.output;
   s.advance(0.2);
-  // Re-armed: idle, or running again if the planner is still streaming. The planner reads the stop without
-  // answering it, and a volatile command can miss a reader still matching the CLI's writer (a known defect, stop
-  // 19 closing note): then its setpoints resume the drive after the enable.
-  const auto mode = s.latestDrive()->mode();
-  EXPECT_TRUE(mode == msg::DRIVE_IDLE || mode == msg::DRIVE_RUNNING) << "drive mode " << int(mode);
+  // Re-armed and idle: the planner read the stop too (it does not answer it) and sends no setpoint until a new
+  // command. With volatile commands the planner could miss it while still matching the CLI's writer; operator
+  // commands are transient-local and the CLI waits for every reader's protocol-level acknowledgement.
+  EXPECT_EQ(s.latestDrive()->mode(), msg::DRIVE_IDLE);
 }
 
 // The magnet rig's services alone (wall clock, no plant): the motor drive answers stop and enable, the magnet

@@ -1,6 +1,7 @@
 // Node, Writer, Reader over real Fast DDS (loopback profile): exchange, stamping, health, durability,
 // unmatching on deletion, and the errors a service gets for bad roles / domains / profiles.
 #include <algorithm>
+#include <atomic>
 #include <ctime>
 #include <mutex>
 #include <stdexcept>
@@ -239,16 +240,57 @@ TEST_F(NodeTest, TransientLocalStateReachesLateJoiner) {
   EXPECT_EQ(r->received(), 1u);
 }
 
-TEST_F(NodeTest, VolatileCommandDoesNotReachLateJoiner) {
-  Node a(uniqueService("volatile-a"));
-  const std::string t = uniqueTopic("volatile");
+// Operator commands are transient-local (docs/dds.md "Operator commands"): a reader that matches after the write
+// still gets it, and can tell it was written before its Node started.
+TEST_F(NodeTest, TransientLocalCommandReachesLateJoiner) {
+  Node a(uniqueService("latecmd-a"));
+  const std::string t = uniqueTopic("latecmd");
+  auto w = a.makeWriter<VelocityCommandPubSubType>(t, "command");
+  VelocityCommand v;
+  v.device_id("before");
+  ASSERT_TRUE(w->write(v));
+  std::this_thread::sleep_for(20ms);  // the source timestamp is strictly before b's start
+  Node b(uniqueService("latecmd-b"));
+  std::mutex m;
+  std::vector<bool> before_start;
+  auto r = b.makeReader<VelocityCommandPubSubType>(t, "command", [&](const VelocityCommand&, const auto& info) {
+    std::lock_guard<std::mutex> l(m);
+    before_start.push_back(b.writtenBeforeStart(info));
+  });
+  ASSERT_TRUE(r->waitForMatch(5s));
+  auto got = r->waitForSample(5s);
+  ASSERT_TRUE(got.has_value());
+  EXPECT_EQ(got->device_id().to_string(), "before");
+  v.device_id("after");
+  ASSERT_TRUE(w->write(v));
+  ASSERT_TRUE(r->waitForSample(5s, 1).has_value());
+  EXPECT_TRUE(w->waitForAcknowledgments(5s));
+  ASSERT_TRUE(eventually([&] { std::lock_guard<std::mutex> l(m); return before_start.size() == 2u; }, 5s));
+  std::lock_guard<std::mutex> l(m);
+  EXPECT_TRUE(before_start[0]);
+  EXPECT_FALSE(before_start[1]);
+}
+
+TEST_F(NodeTest, CommandWrittenBeforeStartIsDroppedAndCounted) {
+  Node a(uniqueService("dropcmd-a"));
+  const std::string t = uniqueTopic("dropcmd");
   auto w = a.makeWriter<VelocityCommandPubSubType>(t, "command");
   VelocityCommand v;
   ASSERT_TRUE(w->write(v));
-  Node b(uniqueService("volatile-b"));
-  auto r = b.makeReader<VelocityCommandPubSubType>(t, "command");
+  std::this_thread::sleep_for(20ms);
+  Node b(uniqueService("dropcmd-b"));
+  std::atomic<int> acted{0};
+  auto r = b.makeReader<VelocityCommandPubSubType>(t, "command", [&](const VelocityCommand&, const auto& info) {
+    if (b.dropIfWrittenBeforeStart(info, "velocity command")) return;
+    ++acted;
+  });
   ASSERT_TRUE(r->waitForMatch(5s));
-  EXPECT_FALSE(r->waitForSample(300ms).has_value());
+  ASSERT_TRUE(r->waitForSample(5s).has_value());
+  EXPECT_TRUE(eventually([&] { return b.counter("commands_from_before_start") == 1u; }, 5s));
+  EXPECT_EQ(acted.load(), 0);
+  ASSERT_TRUE(w->write(v));
+  EXPECT_TRUE(eventually([&] { return acted.load() == 1; }, 5s));
+  EXPECT_EQ(b.counter("commands_from_before_start"), 1u);
 }
 
 TEST_F(NodeTest, DeletingNodeUnmatchesPeerPromptly) {

@@ -176,10 +176,24 @@ TEST_P(RoleProfilesTest, BothSidesSetExplicitly) {
   }
 }
 
+// Operator commands: a writer lifespan bounds what a late joiner gets (docs/dds.md "Operator commands").
+TEST_F(ProfilesTest, CommandWriterHasAFiveSecondLifespan) {
+  Node node(testing::uniqueService("profiles"));
+  fdds::Publisher* pub = node.participant()->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  ASSERT_NE(pub, nullptr);
+  fdds::DataWriterQos w;
+  ASSERT_EQ(pub->get_datawriter_qos_from_profile("rotamag.command.writer", w), ReturnCode_t::RETCODE_OK);
+  EXPECT_EQ(w.lifespan().duration.to_ns(), 5000000000LL);
+  fdds::DataWriterQos s;
+  ASSERT_EQ(pub->get_datawriter_qos_from_profile("rotamag.setpoint.writer", s), ReturnCode_t::RETCODE_OK);
+  EXPECT_EQ(s.lifespan().duration, eprosima::fastrtps::c_TimeInfinite);  // the others keep no old samples
+  node.participant()->delete_publisher(pub);
+}
+
 INSTANTIATE_TEST_SUITE_P(
     AllRoles, RoleProfilesTest,
     ::testing::Values(
-        RoleQos{"command", fdds::RELIABLE_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 16, 16, fdds::OFF},
+        RoleQos{"command", fdds::RELIABLE_RELIABILITY_QOS, fdds::TRANSIENT_LOCAL_DURABILITY_QOS, 16, 16, fdds::OFF},
         RoleQos{"setpoint", fdds::RELIABLE_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 4, 4, fdds::OFF},
         RoleQos{"stream", fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 1, 1, fdds::OFF},
         RoleQos{"state", fdds::RELIABLE_RELIABILITY_QOS, fdds::TRANSIENT_LOCAL_DURABILITY_QOS, 1, 32, fdds::OFF},

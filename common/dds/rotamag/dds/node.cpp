@@ -185,6 +185,11 @@ struct Node::Impl {
 
 Node::Node(const std::string& service_name) : impl_(std::make_unique<Impl>()), service_(service_name) {
   if (service_.empty()) throw std::invalid_argument("Node: service name must not be empty");
+  {
+    eprosima::fastrtps::rtps::Time_t now;
+    eprosima::fastrtps::rtps::Time_t::now(now);
+    started_ns_ = now.to_ns();
+  }
   domain_ = domainFromEnvironment();
   lockstep_ = simulatedClockFromEnvironment();
   const std::string file = profilesFile();
@@ -589,6 +594,18 @@ void Node::setState(HealthState s) {
     impl_->publish_pending = true;
   }
   impl_->health_cv.notify_all();
+}
+
+bool Node::writtenBeforeStart(const fdds::SampleInfo& info) const {
+  return info.source_timestamp.to_ns() < started_ns_;
+}
+
+bool Node::dropIfWrittenBeforeStart(const fdds::SampleInfo& info, const char* what) {
+  if (!writtenBeforeStart(info)) return false;
+  spdlog::info("[{}] ignored a {} written {:.3f} s before this service started (a writer's history)", service_, what,
+               (started_ns_ - info.source_timestamp.to_ns()) * 1e-9);
+  count("commands_from_before_start");
+  return true;
 }
 
 HealthState Node::state() const {

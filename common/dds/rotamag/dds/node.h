@@ -118,6 +118,8 @@ class Writer {
   bool write(T& sample);             // false (and counted on the node's health) if DDS refused the sample
   int matched() const;               // matched readers
   bool waitForMatch(std::chrono::milliseconds timeout, int count = 1) const;
+  // Reliable roles: waits until every matched reader has acknowledged every sample written (false on timeout).
+  bool waitForAcknowledgments(std::chrono::milliseconds timeout) const;
   uint64_t written() const { return written_.load(); }
   // Exclusive-ownership topics (rotamag/dds/topic_ownership.h): readers hear the alive writer of highest
   // strength. False if the topic is shared or the middleware refused.
@@ -208,6 +210,15 @@ class Node {
   // tick, and one from outside the lock-step (nobody counts it) is delivered one tick late. nullptr: all.
   void runDeferred(const lockstep::Counts* totals = nullptr);
 
+  // True if the sample was written before this Node was made. Operator commands are transient-local (a reader that
+  // matches late still gets them, docs/dds.md "Operator commands"): a restarted service must not act on a command
+  // that a live writer still keeps from before the restart (a planner resumes only on a new operator command).
+  // Source timestamps are the writer host's clock: across hosts this assumes clocks synchronised far better than
+  // a service's start-up (NTP's milliseconds).
+  bool writtenBeforeStart(const eprosima::fastdds::dds::SampleInfo& info) const;
+  // writtenBeforeStart, and if so logged and counted (commands_from_before_start): the reader drops the sample.
+  bool dropIfWrittenBeforeStart(const eprosima::fastdds::dds::SampleInfo& info, const char* what);
+
   const std::string& serviceName() const { return service_; }
   int domain() const { return domain_; }
   eprosima::fastdds::dds::DomainParticipant* participant() const { return participant_; }
@@ -219,6 +230,7 @@ class Node {
   int domain_ = 0;
   bool lockstep_ = false;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  int64_t started_ns_ = 0;  // the middleware's clock (source timestamps) when this Node was made
   std::atomic<int64_t> last_write_steady_ns_{0};  // steady clock of the newest write of any Writer (teardown linger)
 
   eprosima::fastdds::dds::Topic* topicFor(const std::string& name, eprosima::fastdds::dds::TypeSupport type);

@@ -73,6 +73,15 @@ bool Writer<T>::waitForMatch(std::chrono::milliseconds timeout, int count) const
   return true;
 }
 
+template <class T>
+bool Writer<T>::waitForAcknowledgments(std::chrono::milliseconds timeout) const {
+  std::lock_guard<std::mutex> lock(link_->mutex);
+  if (link_->node == nullptr) return false;
+  const auto ms = timeout.count();
+  const eprosima::fastrtps::Duration_t d(static_cast<int32_t>(ms / 1000), static_cast<uint32_t>((ms % 1000) * 1000000));
+  return writer_->wait_for_acknowledgments(d) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+}
+
 // ---------------------------------------------------------------- Reader
 
 // Takes every sample on the DDS thread: latest copy, counters, callback. Allocation-free after the first sample
