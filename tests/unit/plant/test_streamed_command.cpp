@@ -91,7 +91,8 @@ TEST(StreamedCoilCommand, ContinuingScheduleDoesNotRestartTheIntegrator) {
     sim.setCommandSchedule(sineSchedule(sim.time()), 0.02, true);
     sim.step();
   }
-  EXPECT_LE(sim.stats().reinits - sim.stats().renormalisations - reinits, 0);
+  EXPECT_LE(sim.stats().reinits - sim.stats().renormalisations - reinits, 0)
+      << "switches " << sim.stats().integrator_switches << " closed " << sim.stats().closed_form_steps;
 }
 
 }  // namespace

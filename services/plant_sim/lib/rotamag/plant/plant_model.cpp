@@ -175,9 +175,15 @@ void PlantModel::derivative(double t, const double* y, const PlantInputs& in, Pl
     ws.servo[c] = so;
     ydot[c] = coilCurrentRate(amplifiers_[c], so.voltage, y[c]);
   }
-  // The coil source's state is the integrated currents; the other sources hold their configured state.
+  deviceDerivative(t, Vec3(y[0], y[1], y[2]), y + kChannels, in, ws, ydot + kChannels);
+}
+
+void PlantModel::deviceDerivative(double t, const Vec3& currents, const double* y_dev, const PlantInputs& in,
+                                  PlantWorkspace& ws, double* ydot_dev) const {
+  // Device k's 7 states at y_dev + 7k (the full state's layout without the currents).
+  // The coil source's state is the coil currents; the other sources hold their configured state.
   if (ws.coil_source >= 0)
-    static_cast<field::CoilFieldSource&>(ws.sources.source(ws.coil_source)).setCurrents(Vec3(y[0], y[1], y[2]));
+    static_cast<field::CoilFieldSource&>(ws.sources.source(ws.coil_source)).setCurrents(currents);
   // The commanded magnet at this very time t (spin angle interpolated at the commanded rate).
   if (ws.magnet_source >= 0)
     static_cast<field::RotatingDipoleSource&>(ws.sources.source(ws.magnet_source))
@@ -187,7 +193,7 @@ void PlantModel::derivative(double t, const double* y, const PlantInputs& in, Pl
   // Pose and dipole of every device first: each magnet also sees the others' dipole fields.
   for (int k = 0; k < n; ++k) {
     const device::BodyDynamics& d = devices_[k]->dynamics();
-    const double* s = y + deviceOffset(k);
+    const double* s = y_dev + kDeviceStates * k;
     ws.R[k] = Quat(s[3], s[4], s[5], s[6]).normalized().toRotationMatrix();  // world_R_helix
     ws.loads[k].origin = Vec3(s[0], s[1], s[2]);
     ws.magnet_moment[k] = ws.R[k] * d.dipole;
@@ -246,8 +252,8 @@ void PlantModel::derivative(double t, const double* y, const PlantInputs& in, Pl
   }
 
   for (int k = 0; k < n; ++k) {
-    const double* s = y + deviceOffset(k);
-    double* ds = ydot + deviceOffset(k);
+    const double* s = y_dev + kDeviceStates * k;
+    double* ds = ydot_dev + kDeviceStates * k;
     const double qw = s[3], qx = s[4], qy = s[5], qz = s[6];
     const double n2 = qw * qw + qx * qx + qy * qy + qz * qz;
     const Mat3& R = ws.R[k];
@@ -278,6 +284,26 @@ void PlantModel::derivative(double t, const double* y, const PlantInputs& in, Pl
     o.on_floor = lumen_ ? devices_[k]->onLumenWall(loads, *lumen_)
                         : floor_.present && devices_[k]->onSupport(loads, floor_);
   }
+}
+
+bool PlantModel::contactWithin(const PlantWorkspace& ws, const std::vector<double>& reach,
+                               std::vector<contact::Contact>& scratch) const {
+  const int n = deviceCount();
+  if (!container_ && !(config_.interaction.contact && n > 1)) return false;
+  scratch.clear();
+  for (int k = 0; k < n; ++k) {
+    const contact::WorldCapsule hull = contact::placeHull(hulls_[k], ws.loads[k].origin, ws.R[k]);
+    const double band = contact::kContactBand + reach[k];
+    if (container_)
+      for (int w = 0; w < 6; ++w)
+        if (!(w == contact::Container::kFloor && rolls_on_floor_[k]))
+          contact::wallContacts(k, hull, walls_[w], scratch, band);
+    if (config_.interaction.contact)
+      for (int b = k + 1; b < n; ++b)
+        contact::pairContact(k, hull, b, contact::placeHull(hulls_[b], ws.loads[b].origin, ws.R[b]), scratch,
+                             band + reach[b]);
+  }
+  return !scratch.empty();
 }
 
 contact::BodyTwist PlantModel::worldTwist(int k, const Mat3& R, const Vec3& p, const Vec3& force,

@@ -163,6 +163,16 @@ class PlantModel {
 
   // dy/dt at (t, y) for the given inputs. No allocation.
   void derivative(double t, const double* y, const PlantInputs& in, PlantWorkspace& ws, double* ydot) const;
+  // The devices' part of derivative() with the coil currents given (the closed-form circuit step,
+  // PlantSimulator): y_dev, ydot_dev are the full state's device entries (7 per device, without the currents).
+  void deviceDerivative(double t, const Vec3& currents, const double* y_dev, const PlantInputs& in,
+                        PlantWorkspace& ws, double* ydot_dev) const;
+  // Whether derivative() would form a contact (container walls, device pairs) with device k displaced towards it
+  // by up to reach[k] [m], at the poses of the workspace's last evaluation: a contact's onset is a jump of the
+  // right-hand side, so the device integrator restarts at each step while one is that near (PlantSimulator).
+  // `scratch` takes the contacts (reserved by the caller: no allocation).
+  bool contactWithin(const PlantWorkspace& ws, const std::vector<double>& reach,
+                     std::vector<contact::Contact>& scratch) const;
 
  private:
   PlantConfig config_;

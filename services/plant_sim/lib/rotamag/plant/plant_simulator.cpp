@@ -1,6 +1,7 @@
 #include "rotamag/plant/plant_simulator.h"
 
 #include <cvode/cvode.h>
+#include <cvode/cvode_proj.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
@@ -8,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
@@ -50,6 +52,58 @@ struct PlantSimulator::Cvode {
     return 0;
   }
 
+  // The device states alone, the coil currents from the step's closed form at this very t.
+  static int rhsDevices(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
+    auto* sim = static_cast<PlantSimulator*>(user);
+    double* yd = N_VGetArrayPointer(ydot);
+    const Vec3 i = circuitCurrents(*sim->circuit_step_, sim->model_, sim->inputs_, t);
+    sim->model_.deviceDerivative(t, i, N_VGetArrayPointer(y), sim->inputs_, sim->ws_, yd);
+    for (int k = 0, n = N_VGetLength(ydot); k < n; ++k)
+      if (!std::isfinite(yd[k])) return 1;
+    return 0;
+  }
+
+  // CVODE's projection (CVodeSetProjFn) after each internal step of the device integrator: every quaternion back
+  // onto |q| = 1, its error estimate onto the sphere's tangent (q-hat . e removed), so the history stays
+  // consistent and nothing restarts (a restart per output step cost 6x; docs/decisions.md).
+  static int projectDevices(sunrealtype, N_Vector ycur, N_Vector corr, sunrealtype, N_Vector err, void*) {
+    const double* y = N_VGetArrayPointer(ycur);
+    double* c = N_VGetArrayPointer(corr);
+    double* e = err ? N_VGetArrayPointer(err) : nullptr;
+    const int n = N_VGetLength(ycur);
+    for (int k = 0; k + PlantModel::kDeviceStates <= n; k += PlantModel::kDeviceStates) {
+      for (int j = 0; j < 3; ++j) c[k + j] = 0.0;
+      const double* q = y + k + 3;
+      const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+      if (!(norm > 0.0) || !std::isfinite(norm)) return 1;  // recoverable: CVODE retries the step
+      double along = 0.0;
+      for (int j = 0; j < 4; ++j) {
+        c[k + 3 + j] = q[j] / norm - q[j];
+        if (e) along += e[k + 3 + j] * q[j] / norm;
+      }
+      if (e)
+        for (int j = 0; j < 4; ++j) e[k + 3 + j] -= along * q[j] / norm;
+    }
+    return 0;
+  }
+
+  // BDF, dense; y and atol already sized and filled.
+  void create(CVRhsFn f, void* user, double rtol, double max_step) {
+    const sunindextype n = N_VGetLength(y);
+    mem = CVodeCreate(CV_BDF, ctx);
+    if (!mem) throw std::runtime_error("CVodeCreate failed");
+    check(CVodeInit(mem, f, 0.0, y), "CVodeInit");
+    check(CVodeSetUserData(mem, user), "CVodeSetUserData");
+    check(CVodeSVtolerances(mem, rtol, atol), "CVodeSVtolerances");
+    A = SUNDenseMatrix(n, n, ctx);
+    LS = SUNLinSol_Dense(y, A, ctx);
+    if (!A || !LS) throw std::runtime_error("SUNDenseMatrix/SUNLinSol_Dense failed");
+    check(CVodeSetLinearSolver(mem, LS, A), "CVodeSetLinearSolver");
+    check(CVodeSetMaxNumSteps(mem, 100000), "CVodeSetMaxNumSteps");
+    // The step never crosses an output boundary (inputs change there), so a bound keeps the first step sane.
+    check(CVodeSetMaxStep(mem, max_step), "CVodeSetMaxStep");
+  }
+
   static void check(int flag, const char* what) {
     if (flag >= 0) return;
     char* name = CVodeGetReturnFlagName(flag);
@@ -60,8 +114,9 @@ struct PlantSimulator::Cvode {
   }
 };
 
-PlantSimulator::PlantSimulator(const PlantModel& model)
+PlantSimulator::PlantSimulator(const PlantModel& model, CircuitIntegration circuit)
     : model_(model),
+      circuit_(circuit),
       ws_(model.makeWorkspace()),
       out_(model.makeWorkspace()),
       ydot_(static_cast<std::size_t>(model.stateSize()), 0.0),
@@ -69,6 +124,7 @@ PlantSimulator::PlantSimulator(const PlantModel& model)
   const int n = model_.stateSize();
   for (int c = 0; c < CoilSystem::kChannels; ++c) inputs_.current_limit[c] = thermal_[c].limit(model_.amplifier(c));
   inputs_.magnet = model_.initialMagnetInput();
+  const IntegrationConfig& ic = model_.config().integration;
 
   if (SUNContext_Create(nullptr, &cv_->ctx) != 0) throw std::runtime_error("SUNContext_Create failed");
   cv_->y = N_VNew_Serial(n, cv_->ctx);
@@ -76,33 +132,82 @@ PlantSimulator::PlantSimulator(const PlantModel& model)
   if (!cv_->y || !cv_->atol) throw std::runtime_error("N_VNew_Serial failed");
   model_.initialState(N_VGetArrayPointer(cv_->y));
   model_.absoluteTolerances(N_VGetArrayPointer(cv_->atol));
+  cv_->create(&Cvode::rhs, this, ic.rtol, ic.step);
 
-  cv_->mem = CVodeCreate(CV_BDF, cv_->ctx);
-  if (!cv_->mem) throw std::runtime_error("CVodeCreate failed");
-  Cvode::check(CVodeInit(cv_->mem, &Cvode::rhs, 0.0, cv_->y), "CVodeInit");
-  Cvode::check(CVodeSetUserData(cv_->mem, this), "CVodeSetUserData");
-  Cvode::check(CVodeSVtolerances(cv_->mem, model_.config().integration.rtol, cv_->atol), "CVodeSVtolerances");
-  cv_->A = SUNDenseMatrix(n, n, cv_->ctx);
-  cv_->LS = SUNLinSol_Dense(cv_->y, cv_->A, cv_->ctx);
-  if (!cv_->A || !cv_->LS) throw std::runtime_error("SUNDenseMatrix/SUNLinSol_Dense failed");
-  Cvode::check(CVodeSetLinearSolver(cv_->mem, cv_->LS, cv_->A), "CVodeSetLinearSolver");
-  Cvode::check(CVodeSetMaxNumSteps(cv_->mem, 100000), "CVodeSetMaxNumSteps");
-  // The step never crosses an output boundary (inputs change there), so a bound keeps the first step sane.
-  Cvode::check(CVodeSetMaxStep(cv_->mem, model_.config().integration.step), "CVodeSetMaxStep");
+  const int n_dev = n - CoilSystem::kChannels;
+  if (circuit_ == CircuitIntegration::kClosedForm && n_dev > 0) {
+    dev_ = std::make_unique<Cvode>();
+    if (SUNContext_Create(nullptr, &dev_->ctx) != 0) throw std::runtime_error("SUNContext_Create failed");
+    dev_->y = N_VNew_Serial(n_dev, dev_->ctx);
+    dev_->atol = N_VNew_Serial(n_dev, dev_->ctx);
+    if (!dev_->y || !dev_->atol) throw std::runtime_error("N_VNew_Serial failed");
+    std::copy(N_VGetArrayPointer(cv_->y) + CoilSystem::kChannels, N_VGetArrayPointer(cv_->y) + n,
+              N_VGetArrayPointer(dev_->y));
+    std::copy(N_VGetArrayPointer(cv_->atol) + CoilSystem::kChannels, N_VGetArrayPointer(cv_->atol) + n,
+              N_VGetArrayPointer(dev_->atol));
+    dev_->create(&Cvode::rhsDevices, this, ic.rtol, ic.step);
+    Cvode::check(CVodeSetProjFn(dev_->mem, &Cvode::projectDevices), "CVodeSetProjFn");
+    devices_current_ = true;
+  }
   last_good_.assign(N_VGetArrayPointer(cv_->y), N_VGetArrayPointer(cv_->y) + n);
   failures_.reserve(kFailureLog);
+  reach_.assign(static_cast<std::size_t>(model_.deviceCount()), 0.0);
+  const std::size_t nd = static_cast<std::size_t>(model_.deviceCount());
+  near_contacts_.reserve(12 * nd + nd * (nd - 1) / 2);
   evaluateOutputs();
 }
 
 PlantSimulator::~PlantSimulator() = default;
 
-void PlantSimulator::reinit() {
+void PlantSimulator::reinit(bool jump) {
   long v = 0;  // CVodeReInit zeroes CVODE's counters: bank them first
   if (CVodeGetNumSteps(cv_->mem, &v) >= 0) banked_steps_ += v;
   if (CVodeGetNumRhsEvals(cv_->mem, &v) >= 0) banked_rhs_ += v;
   Cvode::check(CVodeReInit(cv_->mem, t_, cv_->y), "CVodeReInit");
-  ++stats_.reinits;
+  ++(jump ? stats_.reinits : stats_.integrator_switches);
   need_reinit_ = false;
+  full_current_ = true;
+}
+
+void PlantSimulator::reinitDevices(bool jump) {
+  long v = 0;
+  if (CVodeGetNumSteps(dev_->mem, &v) >= 0) banked_steps_ += v;
+  if (CVodeGetNumRhsEvals(dev_->mem, &v) >= 0) banked_rhs_ += v;
+  const double* y = N_VGetArrayPointer(cv_->y);
+  std::copy(y + CoilSystem::kChannels, y + model_.stateSize(), N_VGetArrayPointer(dev_->y));
+  Cvode::check(CVodeReInit(dev_->mem, t_, dev_->y), "CVodeReInit");
+  ++(jump ? stats_.reinits : stats_.integrator_switches);
+  need_device_reinit_ = false;
+  devices_current_ = true;
+}
+
+int PlantSimulator::stepFull(double t_end) {
+  // A stale history (the other integrator ran) restarts anyway: a switch, whatever else changed meanwhile.
+  if (need_reinit_ || !full_current_) reinit(full_current_);
+  Cvode::check(CVodeSetStopTime(cv_->mem, t_end), "CVodeSetStopTime");
+  sunrealtype t_ret = t_;
+  const int flag = CVode(cv_->mem, t_end, cv_->y, &t_ret, CV_NORMAL);
+  devices_current_ = false;  // the device integrator's history ends before this step
+  need_device_reinit_ = false;
+  return flag;
+}
+
+int PlantSimulator::stepDevices(const CircuitStep& c, double t_end) {
+  if (need_device_reinit_ || !devices_current_) reinitDevices(devices_current_);
+  circuit_step_ = &c;
+  Cvode::check(CVodeSetStopTime(dev_->mem, t_end), "CVodeSetStopTime");
+  sunrealtype t_ret = t_;
+  const int flag = CVode(dev_->mem, t_end, dev_->y, &t_ret, CV_NORMAL);
+  circuit_step_ = nullptr;
+  double* y = N_VGetArrayPointer(cv_->y);
+  const Vec3 i = circuitCurrents(c, model_, inputs_, t_end);
+  for (int k = 0; k < CoilSystem::kChannels; ++k) y[k] = i[k];
+  const double* yd = N_VGetArrayPointer(dev_->y);
+  std::copy(yd, yd + (model_.stateSize() - CoilSystem::kChannels), y + CoilSystem::kChannels);
+  full_current_ = false;  // the full-state integrator's history ends before this step
+  need_reinit_ = false;
+  ++stats_.closed_form_steps;
+  return flag;
 }
 
 namespace {
@@ -162,18 +267,18 @@ void PlantSimulator::setCommand(const Vec3& current, const Vec3& current_rate, b
       if (std::abs(after[c] - before[c]) > kReinitJump * model_.config().integration.atol_current) need_reinit_ = true;
     return;
   }
-  PlantInputs next = inputs_;
-  next.enabled = enabled;
-  for (int c = 0; c < CoilSystem::kChannels; ++c) next.command[c] = ChannelCommand{current[c], current_rate[c], t_};
+  // (No copy of inputs_: it holds a whole schedule, and a copy per 1 ms command was 10 % of the plant's time.)
   const double atol_i = model_.config().integration.atol_current;
+  const bool was_on = inputs_.enabled && !model_.amplifierWatchdogTripped(inputs_, t_);
   for (int c = 0; c < CoilSystem::kChannels; ++c) {
     const AmplifierChannel& a = model_.amplifier(c);
-    const bool was_on = inputs_.enabled && !model_.amplifierWatchdogTripped(inputs_, t_);
+    const ChannelCommand next{current[c], current_rate[c], t_};
     const double before = servo(a, inputs_.command[c], was_on, inputs_.current_limit[c], t_, y[c]).i_ref;
-    const double after = servo(a, next.command[c], next.enabled, next.current_limit[c], t_, y[c]).i_ref;
+    const double after = servo(a, next, enabled, inputs_.current_limit[c], t_, y[c]).i_ref;
     if (std::abs(after - before) > kReinitJump * atol_i) need_reinit_ = true;
+    inputs_.command[c] = next;
   }
-  inputs_ = next;
+  inputs_.enabled = enabled;
 }
 
 void PlantSimulator::setMagnetCommand(const Vec3& position, const Quat& orientation, double spin_angle,
@@ -236,8 +341,10 @@ void PlantSimulator::applyMagnetInput(const MagnetSnapshot& before, MagnetInput 
   // The spin angle may be wrapped by the drive: only its value modulo 2 pi matters to the field.
   if (std::abs(std::remainder(after.state.spin_angle - before.state.spin_angle, 2.0 * kPi)) > kMagnetAngleJump ||
       (after.state.position - before.state.position).norm() > kMagnetPositionJump ||
-      after.state.orientation.angularDistance(before.state.orientation) > kMagnetAngleJump)
+      after.state.orientation.angularDistance(before.state.orientation) > kMagnetAngleJump) {
     need_reinit_ = true;
+    need_device_reinit_ = true;
+  }
   inputs_.magnet = std::move(next);
 }
 
@@ -268,16 +375,15 @@ void PlantSimulator::integrate(double dt) {
     return;
   }
   double* y = N_VGetArrayPointer(cv_->y);
-  if (need_reinit_) reinit();
   const double t_end = t_ + dt;
-  Cvode::check(CVodeSetStopTime(cv_->mem, t_end), "CVodeSetStopTime");
-  sunrealtype t_ret = t_;
   const int n_state = model_.stateSize();
   bool finite = true;  // a state set from outside (setDevicePose) may be bad: never keep it as the good one
   for (int i = 0; i < n_state && finite; ++i) finite = std::isfinite(y[i]);
   if (finite) std::copy(y, y + n_state, last_good_.begin());
   const Vec3 i_start(last_good_[0], last_good_[1], last_good_[2]);
-  const int flag = finite ? CVode(cv_->mem, t_end, cv_->y, &t_ret, CV_NORMAL) : CV_ILL_INPUT;
+  std::optional<CircuitStep> closed;
+  if (dev_ && finite) closed = closedFormCircuitStep(model_, inputs_, t_, t_end, i_start);
+  const int flag = !finite ? CV_ILL_INPUT : closed ? stepDevices(*closed, t_end) : stepFull(t_end);
   y = N_VGetArrayPointer(cv_->y);
   bool ok = flag >= 0;
   for (int i = 0; i < n_state && ok; ++i) ok = std::isfinite(y[i]);
@@ -292,7 +398,7 @@ void PlantSimulator::integrate(double dt) {
     const bool was_folded = thermal_[c].folded;
     thermal_[c].update(model_.amplifier(c), i_start[c], y[c], dt);
     inputs_.current_limit[c] = thermal_[c].limit(model_.amplifier(c));
-    if (thermal_[c].folded != was_folded) need_reinit_ = true;  // the clamp moved: a jump of i_ref
+    if (thermal_[c].folded != was_folded) need_reinit_ = true;  // the clamp moved: a jump of i_ref (not of i)
   }
 
   // Keep each quaternion unit. CVODE keeps its own history, so a changed state needs a restart.
@@ -304,11 +410,20 @@ void PlantSimulator::integrate(double dt) {
       for (int j = 0; j < 4; ++j) q[j] /= n;
       ++stats_.renormalisations;
       need_reinit_ = true;
+      need_device_reinit_ = true;
     }
   }
   evaluateOutputs();
   flags_accumulated_ |= flags_now_;
   if (ok) std::copy(y, y + n_state, last_good_.begin());
+  // A contact about to start is a jump of the devices' right-hand side that a running BDF history would step over
+  // (measured: 24 um of overlap between two rolling devices closing at 50 mm/s): while any device is within twice
+  // the distance it moves in a step of a wall or another device, the device integrator restarts at each step
+  // (small first steps, as the full-state path at each command; counted in reinits).
+  if (dev_) {
+    for (int k = 0; k < model_.deviceCount(); ++k) reach_[k] = 2.0 * out_.devices[k].velocity.norm() * dt;
+    if (model_.contactWithin(out_, reach_, near_contacts_)) need_device_reinit_ = true;
+  }
 }
 
 void PlantSimulator::recover(int flag, double t_end) {
@@ -331,7 +446,8 @@ void PlantSimulator::recover(int flag, double t_end) {
       for (int a = 0; a < 3; ++a) s[a] = std::clamp(s[a], box->min[a], box->max[a]);
     }
   t_ = t_end;
-  reinit();
+  need_reinit_ = true;  // both integrators restart from it
+  need_device_reinit_ = true;
 }
 
 std::vector<IntegratorFailure> PlantSimulator::takeIntegratorFailures() {
@@ -403,13 +519,19 @@ void PlantSimulator::setDevicePose(int k, const Vec3& position, const Quat& orie
   s[5] = q.y();
   s[6] = q.z();
   need_reinit_ = true;
+  need_device_reinit_ = true;
   evaluateOutputs();
 }
 
 const SimulatorStats& PlantSimulator::stats() const {
   long v = 0;
-  if (CVodeGetNumSteps(cv_->mem, &v) >= 0) stats_.cvode_steps = banked_steps_ + v;
-  if (CVodeGetNumRhsEvals(cv_->mem, &v) >= 0) stats_.rhs_evaluations = banked_rhs_ + v;
+  stats_.cvode_steps = banked_steps_;
+  stats_.rhs_evaluations = banked_rhs_;
+  for (const Cvode* c : {cv_.get(), dev_.get()}) {  // both integrators
+    if (!c) continue;
+    if (CVodeGetNumSteps(c->mem, &v) >= 0) stats_.cvode_steps += v;
+    if (CVodeGetNumRhsEvals(c->mem, &v) >= 0) stats_.rhs_evaluations += v;
+  }
   return stats_;
 }
 

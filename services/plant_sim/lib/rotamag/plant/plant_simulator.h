@@ -1,8 +1,11 @@
 #pragma once
-// Integrates a PlantModel with SUNDIALS CVODE (BDF, dense matrix, dense direct linear solver) in fixed
-// output steps. Between steps it holds the inputs: the last coil command per channel, extrapolated with its
-// rate for at most 5 ms and then held (a real DAQ holds its last output; zeroing is the drive's job), the
-// i^2 t state of each amplifier, and the quaternion renormalisation (with CVodeReInit when it changes the state).
+// Integrates a PlantModel in fixed output steps. Between steps it holds the inputs: the last coil command per
+// channel, extrapolated with its rate for at most 5 ms and then held (a real DAQ holds its last output; zeroing is
+// the drive's job), the i^2 t state of each amplifier, and the quaternion renormalisation.
+// Each step, by default: the coil circuits in closed form (circuit_step.h) whenever no servo can reach its rail,
+// and the device states by SUNDIALS CVODE (BDF, dense) kept running across steps, its right-hand side fed with the
+// closed-form currents (a new command jumps i_ref but not i, so nothing restarts it). Otherwise, or always with
+// CircuitIntegration::kCvode, CVODE on the full state (currents and devices), restarted at each jump of i_ref.
 #include <array>
 #include <cstdint>
 #include <limits>
@@ -10,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "rotamag/plant/circuit_step.h"
 #include "rotamag/plant/plant_model.h"
 
 namespace rotamag::plant {
@@ -27,6 +31,14 @@ struct SimulatorStats {
   long reinits = 0;           // CVodeReInit calls (command jumps, renormalisations, pose resets)
   long renormalisations = 0;
   long integrator_failures = 0;  // CVODE failed a step: the state went back to the last good one, CVODE restarted
+  long closed_form_steps = 0;    // output steps (or pieces) whose coil currents were stepped in closed form
+  long integrator_switches = 0;  // restarts of one integrator taking over from the other (not in `reinits`)
+};
+
+// How the coil circuits are integrated (docs/plant.md "Integration").
+enum class CircuitIntegration {
+  kClosedForm,  // closed form when off the rails, CVODE on the device states only (the default)
+  kCvode,       // CVODE on the full state at every step (the reference the closed form is tested against)
 };
 
 // A CVODE failure the simulator recovered from (docs/plant.md "Integrator failures").
@@ -38,7 +50,8 @@ struct IntegratorFailure {
 
 class PlantSimulator {
  public:
-  explicit PlantSimulator(const PlantModel& model);
+  explicit PlantSimulator(const PlantModel& model,
+                          CircuitIntegration circuit = CircuitIntegration::kClosedForm);
   ~PlantSimulator();
   PlantSimulator(const PlantSimulator&) = delete;
   PlantSimulator& operator=(const PlantSimulator&) = delete;
@@ -105,18 +118,28 @@ class PlantSimulator {
   struct Cvode;  // SUNDIALS objects (kept out of this header)
   friend struct Cvode;
 
-  void reinit();
+  // Restart the full-state / the device integrator from y at t_; `jump`: because of a jump (counted in reinits),
+  // else a switch between the integrators (integrator_switches).
+  void reinit(bool jump = true);
+  void reinitDevices(bool jump);
+  int stepFull(double t_end);                            // CVODE flag
+  int stepDevices(const CircuitStep& c, double t_end);  // CVODE flag; y's currents from the closed form
   void recover(int flag, double t_end);  // after a failed CVode call
   void evaluateOutputs();
   void applyMagnetInput(const MagnetSnapshot& before, MagnetInput next);  // restarts CVODE on a jump
 
   const PlantModel& model_;
+  CircuitIntegration circuit_;
   PlantInputs inputs_;
   PlantWorkspace ws_;   // scratch of the RHS (overwritten by CVODE's internal evaluations)
   PlantWorkspace out_;  // outputs at time()
   std::array<I2tState, CoilSystem::kChannels> thermal_{};
   double t_ = 0.0;
-  bool need_reinit_ = false;
+  bool need_reinit_ = false;          // full-state integrator: a jump of i_ref or of the state
+  bool need_device_reinit_ = false;   // device integrator: a jump of the device states or of the magnet
+  bool full_current_ = true;          // the full-state integrator's history ends at (t_, y)
+  bool devices_current_ = false;      // the device integrator's history ends at (t_, y's device states)
+  const CircuitStep* circuit_step_ = nullptr;  // the step the device RHS reads its currents from
   uint32_t flags_now_ = 0;
   uint32_t flags_accumulated_ = 0;
   std::vector<double> ydot_;  // derivative scratch of evaluateOutputs()
@@ -125,7 +148,10 @@ class PlantSimulator {
   long banked_rhs_ = 0;
   std::vector<double> last_good_;  // the state after the last successful step (finite)
   std::vector<IntegratorFailure> failures_;
-  std::unique_ptr<Cvode> cv_;
+  std::vector<double> reach_;                   // per device: how far it may move in one step [m]
+  std::vector<contact::Contact> near_contacts_;  // scratch of PlantModel::contactWithin
+  std::unique_ptr<Cvode> cv_;   // full state: y (the state of record)
+  std::unique_ptr<Cvode> dev_;  // device states only (its y is scratch, copied into cv_->y after each step)
 };
 
 }  // namespace rotamag::plant
