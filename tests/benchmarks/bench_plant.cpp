@@ -1,7 +1,9 @@
 // Real-time factor of the plant model (services/plant_sim/lib), unpaced, realtime_factor = model seconds per wall
 // second:
 //  - coil rig: 10 s of model time, the shipped plant.yaml (one seed swimmer, axis vertical), a 5 mT field rotating
-//    about z at 20 rad/s commanded every 1 ms with its current rates (as the coil-current drive does);
+//    about z at 20 rad/s commanded every 1 ms with its current rates (as the coil-current drive does); with the
+//    default closed-form circuit step, and (…FullStateCvode) with CVODE on the full state at every step (the path
+//    before issue 12);
 //  - magnet rig: 10 s of model time, the shipped plant_magnet.yaml (ch.4's rolling sphere on the floor under the
 //    rotating actuator magnet, point-dipole field), the magnet held at its configured pose and spun about x at
 //    1.5 rad/s (below ch.4 eq 20's 1.96 rad/s there), commanded every 1 ms as the motor drive does.
@@ -25,7 +27,7 @@ const PlantModel& shippedModel() {
   return model;
 }
 
-void BM_PlantRealTimeFactor(benchmark::State& state) {
+void plantRealTimeFactor(benchmark::State& state, CircuitIntegration circuit) {
   const PlantModel& model = shippedModel();
   const Mat3 amp_per_tesla = model.coils().fieldPerAmpMatrix(Vec3::Zero()).inverse();
   const double b0 = 5e-3, omega = 20.0, model_time = 10.0;
@@ -33,7 +35,7 @@ void BM_PlantRealTimeFactor(benchmark::State& state) {
   SimulatorStats last;
   double z_travel = 0.0;
   for (auto _ : state) {
-    PlantSimulator sim(model);
+    PlantSimulator sim(model, circuit);
     const double z0 = sim.device(0).position.z();
     for (int k = 0; k < steps; ++k) {
       const double t = sim.time();
@@ -53,8 +55,15 @@ void BM_PlantRealTimeFactor(benchmark::State& state) {
   state.counters["reinits"] = static_cast<double>(last.reinits);
   state.counters["renormalisations"] = static_cast<double>(last.renormalisations);
   state.counters["z_travel_mm"] = z_travel * 1e3;
+  state.counters["closed_form_steps"] = static_cast<double>(last.closed_form_steps);
+  state.counters["switches"] = static_cast<double>(last.integrator_switches);
 }
+void BM_PlantRealTimeFactor(benchmark::State& state) { plantRealTimeFactor(state, CircuitIntegration::kClosedForm); }
 BENCHMARK(BM_PlantRealTimeFactor)->Unit(benchmark::kMillisecond)->Iterations(3);
+void BM_PlantRealTimeFactorFullStateCvode(benchmark::State& state) {
+  plantRealTimeFactor(state, CircuitIntegration::kCvode);
+}
+BENCHMARK(BM_PlantRealTimeFactorFullStateCvode)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 const PlantModel& magnetModel() {
   static const PlantModel model(loadPlantConfig(configPath("plant_magnet.yaml")));

@@ -57,6 +57,8 @@ void BM_PlantGroupRealTimeFactor(benchmark::State& state) {
       benchmark::Counter(model_time * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["cvode_steps"] = static_cast<double>(last.cvode_steps);
   state.counters["rhs_evals"] = static_cast<double>(last.rhs_evaluations);
+  state.counters["reinits"] = static_cast<double>(last.reinits);
+  state.counters["closed_form_steps"] = static_cast<double>(last.closed_form_steps);
 }
 BENCHMARK(BM_PlantGroupRealTimeFactor)
     ->ArgsProduct({{1, 2, 8}, {0, 1}})
