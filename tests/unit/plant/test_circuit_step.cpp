@@ -193,6 +193,9 @@ TEST(CircuitStep, SimulatorMatchesFullStateCvodeAtTightTolerances) {
   }
   report("rotating field", t);
   EXPECT_EQ(t.sim.stats().closed_form_steps, 400);  // the whole rotation in closed form
+  EXPECT_EQ(t.sim.stats().reinits, 0);               // the device CVODE ran through 400 commands unrestarted
+  EXPECT_EQ(t.sim.stats().renormalisations, 0);      // CVODE's projection kept |q| = 1
+  EXPECT_GE(t.old.stats().reinits, 399);             // the old path restarted at every command
   // The currents are exact up to the reference's own error (the old path: 9 uA, its atol_current 1e-6 A at
   // every restart). The devices run at the shipped rtol 1e-6 with a history kept over 0.4 s (8 rad of spin):
   // measured 22 nm and 68 urad (the old path, restarted at every step, 3 nm and 21 urad); about 2x margin.
