@@ -13,6 +13,7 @@
 #include "rotamag/config/coil_config.h"
 #include "rotamag/dds/node.h"
 #include "rotamag/dds/operator_ack.h"
+#include "rotamag/dds/sequence_guard.h"
 #include "rotamag/dds/sim_clock.h"
 #include "rotamag/drive/drive_config.h"
 #include "rotamag/drive/drive_controller.h"
@@ -117,16 +118,18 @@ int run(int argc, char** argv) {
   }
 
   DriveInbox inbox;
+  // Duplicates and replays change nothing (rotamag/dds/sequence_guard.h; counted stale_seq:<topic>).
+  rdds::SequenceGuard setpoint_seq(node, rdds::topic::kFieldSetpoint), control_seq(node, rdds::topic::kDriveControl);
   auto setpoint_reader = node.makeReader<msg::RotatingFieldSetpointPubSubType>(
       rdds::topic::kFieldSetpoint, "setpoint",
-      [&inbox](const msg::RotatingFieldSetpoint& m, const eprosima::fastdds::dds::SampleInfo&) {
-        inbox.pushSetpoint(fromMsg(m));
+      [&inbox, &setpoint_seq](const msg::RotatingFieldSetpoint& m, const eprosima::fastdds::dds::SampleInfo& info) {
+        if (setpoint_seq.fresh(info, m.header().seq())) inbox.pushSetpoint(fromMsg(m));
       });
   rdds::OperatorAckWriter acks(node, msg::RESPONDER_DRIVE);  // answers stop / enable (issue 11)
   auto control_reader = node.makeReader<msg::DriveControlPubSubType>(
       rdds::topic::kDriveControl, "command",
-      [&inbox](const msg::DriveControl& m, const eprosima::fastdds::dds::SampleInfo&) {
-        inbox.pushControl(m.enable(), m.reason().to_string(), m.command_id());
+      [&inbox, &control_seq](const msg::DriveControl& m, const eprosima::fastdds::dds::SampleInfo& info) {
+        if (control_seq.fresh(info, m.header().seq())) inbox.pushControl(m.enable(), m.reason().to_string(), m.command_id());
       });
 
   if (realtime && clock.simulated()) {

@@ -5,6 +5,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "rotamag/dds/sequence_guard.h"
 #include "rotamag/dds/msg_convert.h"
 #include "rotamag/dds/node.h"
 #include "rotamag/dds/operator_ack.h"
@@ -128,8 +129,11 @@ int runMagnetPlanner(const std::string& config_path) {
     MagnetNodeSink sink(node, *setpoint_writer, *status_writer);
     dds::OperatorAckWriter acks(node, msg::RESPONDER_PLANNER);  // answers commands with a command_id (issue 11)
 
+    // Duplicates and replays change nothing (rotamag/dds/sequence_guard.h; counted stale_seq:<topic>).
+    dds::SequenceGuard task_seq(node, dds::topic::kMagnetTask), control_seq(node, dds::topic::kDriveControl);
     auto task_reader = node.makeReader<msg::MagnetTaskPubSubType>(
-        dds::topic::kMagnetTask, "command", [&](const msg::MagnetTask& t, const auto&) {
+        dds::topic::kMagnetTask, "command", [&](const msg::MagnetTask& t, const auto& info) {
+          if (!task_seq.fresh(info, t.header().seq())) return;
           std::lock_guard<std::mutex> lock(mutex);
           const CommandResult r = planner.task(fromMsg(t), clk.nowNs(), sink);
           acks.answer(t.command_id(), t.enable() ? "magnet_task" : "magnet_cancel", r.accepted, r.reason);
@@ -145,8 +149,8 @@ int runMagnetPlanner(const std::string& config_path) {
           planner.magnetState(fromMsg(s.position()), clk.nowNs());
         });
     auto control_reader = node.makeReader<msg::DriveControlPubSubType>(
-        dds::topic::kDriveControl, "command", [&](const msg::DriveControl& c, const auto&) {
-          if (c.enable()) return;
+        dds::topic::kDriveControl, "command", [&](const msg::DriveControl& c, const auto& info) {
+          if (!control_seq.fresh(info, c.header().seq()) || c.enable()) return;
           std::lock_guard<std::mutex> lock(mutex);
           planner.stopAll(sink);
         });

@@ -15,6 +15,7 @@
 #include "rotamag/dds/msg_convert.h"
 #include "rotamag/dds/node.h"
 #include "rotamag/dds/operator_ack.h"
+#include "rotamag/dds/sequence_guard.h"
 #include "rotamag/dds/sim_clock.h"
 #include "rotamag/msg/coilPubSubTypes.h"
 #include "rotamag/msg/devicePubSubTypes.h"
@@ -143,8 +144,12 @@ int run(int argc, char** argv) {
     NodeSink sink(node, *setpoint_writer, *status_writer);
     dds::OperatorAckWriter acks(node, msg::RESPONDER_PLANNER);  // answers commands with a command_id (issue 11)
 
+    // Duplicates and replays change nothing (rotamag/dds/sequence_guard.h; counted stale_seq:<topic>).
+    dds::SequenceGuard velocity_seq(node, dds::topic::kVelocityCommand), goal_seq(node, dds::topic::kPositionGoal),
+        control_seq(node, dds::topic::kDriveControl);
     auto velocity_reader = node.makeReader<msg::VelocityCommandPubSubType>(
-        dds::topic::kVelocityCommand, "command", [&](const msg::VelocityCommand& cmd, const auto&) {
+        dds::topic::kVelocityCommand, "command", [&](const msg::VelocityCommand& cmd, const auto& info) {
+          if (!velocity_seq.fresh(info, cmd.header().seq())) return;
           std::lock_guard<std::mutex> lock(mutex);
           const CommandResult r = planner.velocityCommand(cmd.device_id().to_string(), fromMsg(cmd.velocity()), sink,
                                                           {cmd.timeout(), clk.nowNs()});
@@ -161,7 +166,8 @@ int run(int argc, char** argv) {
           }
         });
     auto goal_reader = node.makeReader<msg::PositionGoalPubSubType>(
-        dds::topic::kPositionGoal, "command", [&](const msg::PositionGoal& g, const auto&) {
+        dds::topic::kPositionGoal, "command", [&](const msg::PositionGoal& g, const auto& info) {
+          if (!goal_seq.fresh(info, g.header().seq())) return;
           std::lock_guard<std::mutex> lock(mutex);
           std::vector<GoalWaypoint> wps;
           wps.reserve(g.waypoints().size());
@@ -171,8 +177,8 @@ int run(int argc, char** argv) {
           acks.answer(g.command_id(), wps.empty() ? "cancel" : "goal", r.accepted, r.reason);
         });
     auto control_reader = node.makeReader<msg::DriveControlPubSubType>(
-        dds::topic::kDriveControl, "command", [&](const msg::DriveControl& c, const auto&) {
-          if (c.enable()) return;
+        dds::topic::kDriveControl, "command", [&](const msg::DriveControl& c, const auto& info) {
+          if (!control_seq.fresh(info, c.header().seq()) || c.enable()) return;
           std::lock_guard<std::mutex> lock(mutex);
           planner.stopAll(sink);  // motion resumes only on a new command
         });

@@ -15,6 +15,7 @@
 
 #include "dds_adapter.h"
 #include "rotamag/config/coil_config.h"  // configPath, ConfigError
+#include "rotamag/dds/sequence_guard.h"
 #include "rotamag/dds/node.h"
 #include "rotamag/dds/operator_ack.h"
 #include "rotamag/dds/sim_clock.h"
@@ -98,14 +99,18 @@ int run(int argc, char** argv) {
   MotorDrive drive(cfg, *port);
 
   MotorInbox inbox;
+  // Duplicates and replays change nothing (rotamag/dds/sequence_guard.h; counted stale_seq:<topic>).
+  rdds::SequenceGuard setpoint_seq(node, rdds::topic::kMagnetSetpoint), control_seq(node, rdds::topic::kDriveControl);
   auto setpoint_reader = node.makeReader<msg::MagnetSetpointPubSubType>(
       rdds::topic::kMagnetSetpoint, "setpoint",
-      [&inbox](const msg::MagnetSetpoint& m, const eprosima::fastdds::dds::SampleInfo&) { inbox.pushSetpoint(fromMsg(m)); });
+      [&inbox, &setpoint_seq](const msg::MagnetSetpoint& m, const eprosima::fastdds::dds::SampleInfo& info) {
+        if (setpoint_seq.fresh(info, m.header().seq())) inbox.pushSetpoint(fromMsg(m));
+      });
   rdds::OperatorAckWriter acks(node, msg::RESPONDER_DRIVE);  // answers stop / enable (issue 11)
   auto control_reader = node.makeReader<msg::DriveControlPubSubType>(
       rdds::topic::kDriveControl, "command",
-      [&inbox](const msg::DriveControl& m, const eprosima::fastdds::dds::SampleInfo&) {
-        inbox.pushControl(m.enable(), m.reason().to_string(), m.command_id());
+      [&inbox, &control_seq](const msg::DriveControl& m, const eprosima::fastdds::dds::SampleInfo& info) {
+        if (control_seq.fresh(info, m.header().seq())) inbox.pushControl(m.enable(), m.reason().to_string(), m.command_id());
       });
 
   if (realtime && clock.simulated()) {

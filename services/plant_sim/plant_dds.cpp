@@ -73,7 +73,9 @@ PlantDdsService::PlantDdsService(const PlantModel& model, dds::Node& node, Camer
   truth_writer_ = node_.makeWriter<msg::DeviceStatePubSubType>(dds::topic::kGroundTruth, "stream");
   command_reader_ = node_.makeReader<msg::CoilCommandPubSubType>(
       dds::topic::kCoilCommand, "stream",
-      [this](const msg::CoilCommand& c, const eprosima::fastdds::dds::SampleInfo&) { onCommand(c); });
+      [this](const msg::CoilCommand& c, const eprosima::fastdds::dds::SampleInfo& info) {
+        if (command_seq_.fresh(info, c.header().seq())) onCommand(c);  // duplicates and replays change nothing
+      });
   state_msg_.header().frame_id("world");
   truth_msg_.header().frame_id("world");
   if (sim_.hasCommandedMagnet()) {
@@ -81,7 +83,9 @@ PlantDdsService::PlantDdsService(const PlantModel& model, dds::Node& node, Camer
     magnet_writer_ = node_.makeWriter<msg::MagnetStatePubSubType>(dds::topic::kMagnetState, "stream");
     magnet_reader_ = node_.makeReader<msg::MagnetCommandPubSubType>(
         dds::topic::kMagnetCommand, "stream",
-        [this](const msg::MagnetCommand& c, const eprosima::fastdds::dds::SampleInfo&) { onMagnetCommand(c); });
+        [this](const msg::MagnetCommand& c, const eprosima::fastdds::dds::SampleInfo& info) {
+          if (magnet_seq_.fresh(info, c.header().seq())) onMagnetCommand(c);  // duplicates and replays: nothing
+        });
     magnet_msg_.header().frame_id("world");
     const double step = model_.config().integration.step;
     magnet_publish_every_ =

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "rotamag/dds/node.h"
+#include "rotamag/dds/sequence_guard.h"
 #include "rotamag/msg/coil.h"
 #include "rotamag/msg/device.h"
 #include "rotamag/msg/magnet.h"
@@ -107,8 +108,10 @@ class PlantDdsService {
   ModelClock clock_;
   std::unique_ptr<dds::Writer<msg::CoilState>> state_writer_;
   std::unique_ptr<dds::Writer<msg::DeviceState>> truth_writer_;
+  dds::SequenceGuard command_seq_{node_, dds::topic::kCoilCommand};  // duplicates and replays: stale_seq:<topic>
   std::unique_ptr<dds::Reader<msg::CoilCommand>> command_reader_;
   std::unique_ptr<dds::Writer<msg::MagnetState>> magnet_writer_;
+  dds::SequenceGuard magnet_seq_{node_, dds::topic::kMagnetCommand};
   std::unique_ptr<dds::Reader<msg::MagnetCommand>> magnet_reader_;
   msg::CoilState state_msg_;
   msg::DeviceState truth_msg_;

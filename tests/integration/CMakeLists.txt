@@ -196,6 +196,17 @@ if(TARGET rotamag-localization)
                        PROPERTIES RESOURCE_LOCK stack)
 endif()
 
+# Storm (issue 12 "Bad input", docs/reliability.md "Storm"): invalid and stale samples on every command and setpoint
+# topic at 10 kHz bursts during a paced closed-loop hover; ~15 s of storm (ROTAMAG_STORM_SECONDS), ~40 s in all.
+# Paced: it takes turns with the other stacks.
+if(TARGET rotamag-localization)
+  add_executable(integration_storm storm_test.cpp)
+  target_link_libraries(integration_storm PRIVATE rotamag_test_support GTest::gtest_main)
+  add_dependencies(integration_storm rotamag-plant-sim rotamag-coil-drive rotamag-field-planner rotamag-localization)
+  rotamag_integration_test(integration_storm Storm.HoverHoldsAndEveryRejectionIsCounted)
+  set_tests_properties(integration_storm.Storm.HoverHoldsAndEveryRejectionIsCounted PROPERTIES RESOURCE_LOCK stack)
+endif()
+
 # DDS-Security (issue 11, docs/security.md): intruders judged at the plant and the drive, roles, the closed loop under
 # the secure profile. Certificates are made at test time by deploy/security/make_lab_ca.sh.
 if(TARGET rotamag-localization)
