@@ -139,6 +139,28 @@ std::optional<int64_t> headerStamp(const RecordedType& type, const std::vector<u
   return static_cast<int64_t>(v);
 }
 
+bool setHeaderSeq(const RecordedType& type, std::vector<uint8_t>& payload, uint64_t seq) {
+  namespace t = eprosima::fastrtps::types;
+  auto member = [&](const t::TypeIdentifier& id, size_t index, const char* name) -> const t::CompleteStructMember* {
+    const t::CompleteTypeObject* o = type.library.find(id);
+    if (o == nullptr || o->_d() != t::TK_STRUCTURE || o->struct_type().member_seq().size() <= index) return nullptr;
+    if (o->struct_type().header().base_type()._d() != t::TK_NONE) return nullptr;
+    const auto& m = o->struct_type().member_seq()[index];
+    return m.detail().name() == name ? &m : nullptr;
+  };
+  const auto* header = member(type.id, 0, "header");
+  if (header == nullptr || payload.size() < 20) return false;
+  const auto* stamp = member(header->common().member_type_id(), 0, "stamp_ns");
+  const auto* s = member(header->common().member_type_id(), 1, "seq");
+  if (stamp == nullptr || stamp->common().member_type_id()._d() != t::TK_INT64 || s == nullptr ||
+      s->common().member_type_id()._d() != t::TK_UINT64)
+    return false;
+  // Plain CDR: int64 stamp_ns at data offset 0, uint64 seq at 8 (aligned), after the 4-byte encapsulation header.
+  const bool little = payload[1] == 1;
+  for (int i = 0; i < 8; ++i) payload[4 + 8 + (little ? i : 7 - i)] = static_cast<uint8_t>(seq >> (8 * i));
+  return true;
+}
+
 int runReplay(const ReplayOptions& o) {
   rotamag::dds::shutdown::install();
   if (!(o.rate > 0)) {
@@ -242,8 +264,13 @@ int runReplay(const ReplayOptions& o) {
     const auto now = std::chrono::steady_clock::now();
     if (due > now && rotamag::dds::shutdown::waitFor(due - now)) break;
     sample.bytes = std::move(m.data);
-    const eprosima::fastrtps::Time_t stamp(static_cast<int32_t>(m.publish_time / 1'000'000'000ull),
-                                           static_cast<uint32_t>(m.publish_time % 1'000'000'000ull));
+    eprosima::fastrtps::Time_t stamp(static_cast<int32_t>(m.publish_time / 1'000'000'000ull),
+                                     static_cast<uint32_t>(m.publish_time % 1'000'000'000ull));
+    if (isOperatorCommandTopic(it->second.topic)) {
+      // A new command on the replay domain (replay_rules.h): stamped now, numbered by this writer.
+      eprosima::fastrtps::Time_t::now(stamp);
+      setHeaderSeq(it->second.type, sample.bytes, it->second.count + 1);
+    }
     if (it->second.writer->write_w_timestamp(&sample, fdds::HANDLE_NIL, stamp) == ReturnCode_t::RETCODE_OK) {
       ++it->second.count;
       ++sent;

@@ -30,6 +30,10 @@ struct ReplayOptions {
 // `stamp_ns`, int64), read from the payload's first 8 data bytes; std::nullopt for other types or short payloads.
 std::optional<int64_t> headerStamp(const RecordedType& type, const std::vector<uint8_t>& payload);
 
+// Overwrites header.seq (the header's second member, uint64, data bytes 8..15) of such a sample; false (payload
+// unchanged) for other types or short payloads.
+bool setHeaderSeq(const RecordedType& type, std::vector<uint8_t>& payload, uint64_t seq);
+
 // 0: replayed; 2: bad options or file (an actuation topic named without --include-actuation, a topic not in the
 // recording); 1: DDS refused an entity.
 int runReplay(const ReplayOptions& options);

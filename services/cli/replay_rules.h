@@ -19,6 +19,11 @@ int replayDomain(std::optional<int> option, int environment_domain);
 // The project QoS role (rotamag/dds/node.h) a replayed topic's writer takes, from the recorded writers' QoS:
 // frames "frame", clock topics "clock", operator commands and answers "command", other transient-local ones
 // "state", the setpoint topics "setpoint", other reliable ones "command", the rest "stream". Readers of the services match it as they match the original writers.
+// Operator commands and their answers (velocity, goal, drive control, magnet task, operator ack). Replayed as new
+// commands: stamped now and numbered 1, 2, ... by the one replay writer, as services act only on commands written
+// after they started and with a rising header.seq per writer (rotamag/dds/node.h, sequence_guard.h).
+bool isOperatorCommandTopic(const std::string& topic);
+
 std::string replayRole(const std::string& topic, bool reliable, bool transient_local);
 
 }  // namespace rotamag::cli
