@@ -338,7 +338,14 @@ TEST(ReplayTypes, EchoAndASecondRecordSeeTheRecordedTypes) {
     ASSERT_EQ(mb.size(), ma.size());
     for (size_t i = 0; i < ma.size(); ++i) {
       EXPECT_TRUE(mb[i].data == ma[i].data) << "message " << i;
-      EXPECT_EQ(mb[i].publish_time, ma[i].publish_time) << "message " << i;  // the replay's source time stamps
+      // The replay's source time stamps: as recorded, except operator commands, which go out as new commands
+      // (stamped by the replay: later than the first recording's; header.seq renumbered, here equal to the recorded).
+      const std::string topic(t);
+      if (topic == rotamag::dds::topic::kVelocityCommand || topic == rotamag::dds::topic::kPositionGoal) {
+        EXPECT_GT(mb[i].publish_time, ma[i].publish_time) << "message " << i;
+      } else {
+        EXPECT_EQ(mb[i].publish_time, ma[i].publish_time) << "message " << i;
+      }
     }
   }
 }
