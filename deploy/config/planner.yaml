@@ -8,6 +8,8 @@ limits:
   max_acceleration: 1.0e-4  # m/s^2: cap on the commanded velocity's change (seed ch.2 sec.5 (iii))
   step_out_margin: 0.95     # |Omega| <= margin * step-out frequency (seed ch.2 sec.5 (i))
   max_axis_rate: 1.5708     # rad/s: turn rate of the commanded axis x~ (a calibration's max_axis_rate wins)
+  workspace_min: [-0.0125, -0.0125, -0.025]  # m: goals and path waypoints outside this box are rejected
+  workspace_max: [0.0125, 0.0125, 0.025]     #    (the vial, as localization.yaml's pose gate)
 closed_loop:                # position goals and paths on localized poses (rotamag/device/pose)
   kp: 1.0                   # 1/s   proportional gain on the position error (ceiling: see gains)
   ki: 0.3                   # 1/s^2 integral gain (absorbs a wrong viscosity, seed ch.2 sec.4.4)

@@ -10,6 +10,7 @@
 #include "rotamag/planner/device_gains.h"
 #include "rotamag/planner/field_planner.h"
 #include "rotamag/planner/planner_config.h"
+#include "edited_planner_yaml.h"
 
 using namespace rotamag;
 
@@ -82,16 +83,8 @@ TEST(DeviceGains, ThePlannerUsesThemPerDeviceAndTheConfigNamesThePolicy) {
   EXPECT_NEAR(planner.gains("slow").kp, 1.0 / 9.0, 1e-3);
 
   const std::string dir = ::testing::TempDir() + "/device_gains_cfg";
-  std::filesystem::create_directories(dir);
-  std::ifstream in(configPath("planner.yaml"));
-  std::string text((std::istreambuf_iterator<char>(in)), {});
-  const std::string cal = configPath("calibration/swimmer1.yaml");
-  text.replace(text.find("calibration/swimmer1.yaml"), std::string("calibration/swimmer1.yaml").size(), cal);
   auto load = [&](const std::string& from, const std::string& to) {
-    std::string t = text;
-    t.replace(t.find(from), from.size(), to);
-    std::ofstream(dir + "/planner.yaml") << t;
-    return loadPlannerConfig(dir + "/planner.yaml");
+    return rotamag::testing::loadEditedPlannerYaml(dir, from, to);
   };
   EXPECT_FALSE(load("gains: device", "gains: fixed").gains.from_device);
   EXPECT_TRUE(load("gains: device", "gains: device").gains.from_device);

@@ -3,12 +3,16 @@
 // closed here on the planner's own model (eq 54 integrated), which is all these checks need.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "rotamag/config/coil_config.h"
 #include "rotamag/control/velocity_control.h"
 #include "rotamag/planner/field_planner.h"
+#include "edited_planner_yaml.h"
 
 using namespace rotamag;
 
@@ -154,6 +158,41 @@ TEST(FieldPlanner, GoalNeedsAFreshPose) {
   // An operator velocity overrides the path.
   EXPECT_TRUE(p.velocityCommand(id, Vec3(0, 0, 0.1e-3), sink));
   EXPECT_FALSE(p.positionMode(id));
+}
+
+// limits.workspace_min/_max (planner.yaml: the vial): a goal beyond the box is rejected, not flown at full speed (the
+// storm test's finding: a waypoint at 1e30 m was accepted). Inside it, and on its faces, goals stand.
+TEST(FieldPlanner, GoalOutsideTheWorkspaceIsRejectedAndChangesNothing) {
+  const PlannerConfig cfg = twoDevices();
+  ASSERT_TRUE(cfg.workspace_min.allFinite() && cfg.workspace_max.allFinite());
+  EXPECT_EQ(cfg.workspace_max, Vec3(0.0125, 0.0125, 0.025));
+  EXPECT_EQ(cfg.workspace_min, Vec3(-0.0125, -0.0125, -0.025));
+  const std::string& id = cfg.active_device;
+  FieldPlanner p(cfg, 0);
+  RecordingSink sink;
+  p.pose(id, Vec3::Zero(), 0, 0, sink);
+  const CommandResult far = p.goal(id, {{Vec3(0.5e-3, 0, 0), 0}, {Vec3(1e30, 0, 0), 0}}, 3e-5, true, kMs, sink);
+  EXPECT_FALSE(far);
+  EXPECT_NE(far.reason.find("waypoint 1"), std::string::npos) << far.reason;
+  EXPECT_NE(far.reason.find("workspace"), std::string::npos) << far.reason;
+  EXPECT_FALSE(p.goal(id, {{Vec3(0, 0, -0.0251), 0}}, 3e-5, true, kMs, sink));  // just below the floor of the box
+  EXPECT_EQ(sink.counted("rejected_commands"), 2);
+  EXPECT_FALSE(p.positionMode(id));
+  EXPECT_TRUE(p.goal(id, {{Vec3(0.0125, -0.0125, 0.025), 0}}, 3e-5, true, kMs, sink));  // a corner: inside
+  EXPECT_TRUE(p.positionMode(id));
+}
+
+TEST(PlannerConfig, WorkspaceBoxIsReadAndCheckedFromTheFile) {
+  const std::string dir = ::testing::TempDir() + "/planner_workspace";
+  auto load = [&](const std::string& from, const std::string& to) {
+    return rotamag::testing::loadEditedPlannerYaml(dir, from, to);
+  };
+  const std::string max_line = "workspace_max: [0.0125, 0.0125, 0.025]";
+  EXPECT_EQ(load(max_line, "workspace_max: [0.02, 0.0125, 0.025]").workspace_max.x(), 0.02);
+  EXPECT_THROW(load(max_line, "workspace_max: [-0.02, 0.0125, 0.025]"), ConfigError);  // not above the minimum
+  EXPECT_THROW(load(max_line, "workspace_max: [0.02, 0.0125]"), ConfigError);
+  EXPECT_THROW(load(max_line, ""), ConfigError);  // the minimum alone
+  std::filesystem::remove_all(dir);
 }
 
 TEST(FieldPlanner, LocalizationLossStopsAndDisablesOnce) {

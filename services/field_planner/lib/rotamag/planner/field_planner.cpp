@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "rotamag/config/coil_config.h"
@@ -133,6 +134,21 @@ CommandResult FieldPlanner::goal(const std::string& device_id, const std::vector
                    : "no localized pose (closed loop needs rotamag/device/pose)";
     sink.error("position goal for '" + device_id + "' rejected: " + why);
     return CommandResult::reject(why);
+  }
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    const Vec3& p = waypoints[i].position;
+    if (p.allFinite() && ((p.array() < config_.workspace_min.array()).any() ||
+                          (p.array() > config_.workspace_max.array()).any())) {
+      sink.count("rejected_commands");
+      const Vec3 lo = config_.workspace_min * 1e3, hi = config_.workspace_max * 1e3;
+      char why[256];
+      std::snprintf(why, sizeof why,
+                    "waypoint %zu (%.3f, %.3f, %.3f) mm lies outside the workspace [%.3f, %.3f] x [%.3f, %.3f] x "
+                    "[%.3f, %.3f] mm (limits.workspace_min/max)",
+                    i, p.x() * 1e3, p.y() * 1e3, p.z() * 1e3, lo.x(), hi.x(), lo.y(), hi.y(), lo.z(), hi.z());
+      sink.error(std::string("position goal rejected: ") + why);
+      return CommandResult::reject(why);
+    }
   }
   std::vector<PathWaypoint> wps;
   wps.reserve(waypoints.size());

@@ -23,7 +23,15 @@ PlannerConfig loadPlannerConfig(const std::string& path) {
   c.rate_hz = r.positive(root, "", "rate_hz", c.rate_hz);
   const YAML::Node lim = root["limits"];
   if (lim.IsDefined() && !lim.IsNull()) {
-    r.onlyKeys(lim, "limits", {"max_speed", "max_acceleration", "step_out_margin", "max_axis_rate"});
+    r.onlyKeys(lim, "limits",
+               {"max_speed", "max_acceleration", "step_out_margin", "max_axis_rate", "workspace_min", "workspace_max"});
+    const bool has_min = lim["workspace_min"].IsDefined(), has_max = lim["workspace_max"].IsDefined();
+    if (has_min != has_max)
+      r.fail(has_min ? lim["workspace_min"] : lim["workspace_max"], "limits", "workspace_min and workspace_max go together");
+    c.workspace_min = r.vec3(lim, "limits", "workspace_min", c.workspace_min);
+    c.workspace_max = r.vec3(lim, "limits", "workspace_max", c.workspace_max);
+    if (has_min && !(c.workspace_min.array() < c.workspace_max.array()).all())
+      r.fail(lim["workspace_max"], "limits.workspace_max", "must exceed workspace_min in x, y and z");
   }
   c.limits.max_speed = r.positive(lim, "limits", "max_speed", c.limits.max_speed);
   c.limits.max_acceleration = r.positive(lim, "limits", "max_acceleration", c.limits.max_acceleration);

@@ -1,5 +1,6 @@
 #pragma once
 // Field-planner configuration (deploy/config/planner.yaml).
+#include <limits>
 #include <string>
 #include <vector>
 #include "rotamag/control/path_follower.h"
@@ -14,6 +15,10 @@ struct PlannerConfig {
   std::vector<DeviceCalibration> devices;    // one calibration file per device
   std::string active_device;                 // the device the (single, uniform) field serves
   PlannerLimits limits;
+  // limits.workspace_min / _max: every goal and path waypoint must lie inside this box (world frame); a goal
+  // beyond it is rejected, not flown at full speed out of the vial. Unbounded when the file gives none.
+  Vec3 workspace_min = Vec3::Constant(-std::numeric_limits<double>::infinity());
+  Vec3 workspace_max = Vec3::Constant(std::numeric_limits<double>::infinity());
   PathFollowerConfig closed_loop;            // position goals and paths on localized poses (kp, ki: ceilings)
   GainPolicy gains;                          // closed_loop.gains / damping: per-device gains (device_gains.h)
   double localization_timeout = 0.5;         // [s] no pose for this long -> stop commanding motion
