@@ -9,7 +9,8 @@
 # keys (command, environment, depends_on, stop_grace_period) and ignores the container-only ones.
 # Variables: ${ROTAMAG_BIN} (folder of rotamag-bench), ${ROTAMAG_CONFIG} (ROTAMAG_CONFIG_DIR or deploy/config),
 # ${ROTAMAG_PLANT_CONFIG} (${ROTAMAG_CONFIG}/plant.yaml, or the copy rotamag-bench --viscosity-scale writes into
-# --out), ${ROTAMAG_SOURCE}, ${ROTAMAG_OUT} (--out), ${ROTAMAG_DOMAIN_ID}, ${ROTAMAG_SCENARIO_SCALE},
+# --out), ${ROTAMAG_SOURCE}, ${ROTAMAG_OUT} (--out), ${ROTAMAG_DOMAIN_ID}, ${ROTAMAG_SCENARIO} (--scenario, default
+# deploy/scenarios/ch2.yaml), ${ROTAMAG_SCENARIO_SCALE},
 # ${ROTAMAG_CLOCK}, and any environment variable; ${NAME:-default} gives a default. rotamag-bench defines every
 # ROTAMAG_ variable used here, so the defaults are the container's paths (deploy/Dockerfile) and only
 # Docker Compose uses them. Every service runs on the DDS domain the launcher picked (under Docker Compose:
@@ -70,7 +71,7 @@ services:
   scenario:
     <<: *service
     command: ["${ROTAMAG_BIN:-/opt/rotamag/build/bin}/rotamag-scenario",
-              "--scenario", "${ROTAMAG_SOURCE:-/opt/rotamag}/deploy/scenarios/ch2.yaml",
+              "--scenario", "${ROTAMAG_SCENARIO:-/opt/rotamag/deploy/scenarios/ch2.yaml}",
               "--out", "${ROTAMAG_OUT:-/tmp/rotamag-bench-out}"]
     depends_on: [field-planner]
     stop_grace_period: 15s   # on Ctrl-C it still writes the CSV files, the table and the picture

@@ -65,7 +65,7 @@ services:
   scenario:
     <<: *service
     command: ["${ROTAMAG_BIN:-/opt/rotamag/build/bin}/rotamag-magnet-scenario",
-              "--scenario", "${ROTAMAG_SOURCE:-/opt/rotamag}/deploy/scenarios/ch4.yaml",
+              "--scenario", "${ROTAMAG_SCENARIO:-/opt/rotamag/deploy/scenarios/ch4.yaml}",
               "--plant", "${ROTAMAG_PLANT_CONFIG:-/opt/rotamag/deploy/config/plant_magnet.yaml}",
               "--localization-config",
               "${ROTAMAG_CONFIG:-/opt/rotamag/deploy/config}/${ROTAMAG_MAGNET_LOCALIZATION:-none}",

@@ -55,6 +55,7 @@ int main(int argc, char** argv) {
   double viscosity_scale = 1.0;
   bool check_only = false, no_colour = false, sim_clock = false;
   std::string device_file;
+  std::string scenario_file;  // default: the rig's
   app.add_option("--compose", compose_path, "compose file (default: deploy/bench.compose.yaml, with --rig magnet deploy/bench_magnet.compose.yaml)");
   app.add_option("--rig", rig,
                  "coil: the Helmholtz bench (ch.2); magnet: the permanent-magnet bench (ch.4-5), plant_magnet.yaml, "
@@ -62,7 +63,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"coil", "magnet"}))
       ->capture_default_str();
   app.add_option("--out", out_dir, "output folder (ROTAMAG_OUT)")->capture_default_str();
-  app.add_option("--domain", domain, "DDS domain id (default: a free-looking one in 100..199 from the PID)")->check(CLI::Range(0, 232));
+  app.add_option("--domain", domain, "DDS domain id (default: a free-looking one in 100..129 from the PID, below the tests' domains)")->check(CLI::Range(0, 232));
   app.add_option("--duration-scale", scale, "scale of every scenario duration (ROTAMAG_SCENARIO_SCALE), e.g. 0.2 for tests")
       ->check(CLI::PositiveNumber);
   app.add_option("--viscosity-scale", viscosity_scale,
@@ -72,6 +73,10 @@ int main(int argc, char** argv) {
   app.add_option("--device", device_file,
                  "fly this device file (e.g. deploy/config/devices/swimmer_measured.yaml) instead of plant.yaml's: a "
                  "copy of the configuration in --out/config, the planner calibrated on it by `rotamag calibrate model`")
+      ->check(CLI::ExistingFile);
+  app.add_option("--scenario", scenario_file,
+                 "scenario the job flies (compose variable ROTAMAG_SCENARIO; default deploy/scenarios/ch2.yaml, with "
+                 "--rig magnet ch4.yaml; deploy/bench.sh flies ch2_first_look.yaml unless --full)")
       ->check(CLI::ExistingFile);
   app.add_flag("--sim-clock", sim_clock,
                "simulated clock: every service follows the plant's model time in lock-step, as fast as the machine "
@@ -99,6 +104,10 @@ int main(int argc, char** argv) {
       {"ROTAMAG_CONFIG", envOr("ROTAMAG_CONFIG_DIR", source + "/deploy/config")},
       {"ROTAMAG_OUT", out_abs},
       {"ROTAMAG_DOMAIN_ID", std::to_string(domain)},
+      // The job's scenario file (an argument of the job's command in the compose file, not an environment variable).
+      {"ROTAMAG_SCENARIO", scenario_file.empty()
+                               ? source + (magnet_rig ? "/deploy/scenarios/ch4.yaml" : "/deploy/scenarios/ch2.yaml")
+                               : fs::absolute(scenario_file).lexically_normal().string()},
   };
   // --device: the configuration becomes a copy in which the plant flies that device, and the planner's
   // calibration is recomputed from it (calibrate model, as a lab would for a new device).

@@ -25,14 +25,14 @@ TEST(Domain, PicksFromThePidInTheBenchRange) {
   for (int pid : {1, 99, 100, 12345, 4194303}) {
     const int d = pickDomainId(pid);
     EXPECT_GE(d, 100);
-    EXPECT_LE(d, 199);
+    EXPECT_LE(d, 129);  // below the integration tests' domains (base 130) and the unit DDS tests' 200..232
   }
 }
 
 TEST(Domain, SkipsADomainWhosePortIsTaken) {
   // Hold the discovery port of the domain the PID maps to; the pick moves on.
   const int pid = 4242;
-  const int first = 100 + pid % 100;
+  const int first = 100 + pid % 30;
   const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
   ASSERT_GE(fd, 0);
   sockaddr_in addr{};
@@ -53,7 +53,7 @@ TEST(Domain, SkipsADomainWhoseSharedMemoryDiscoveryPortIsLocked) {
   // The shm_only profile binds no socket: a domain in use shows as the shared lock every participant holds on
   // /dev/shm/fastrtps_port<7400 + 250 d>_sl. Hold one on the PID's domain; the pick moves on.
   const int pid = 4343;
-  const int first = 100 + pid % 100;
+  const int first = 100 + pid % 30;
   EXPECT_EQ(sharedMemoryDiscoveryPort(first), 7400 + 250 * first);
   const std::string lock = "/dev/shm/fastrtps_port" + std::to_string(sharedMemoryDiscoveryPort(first)) + "_sl";
   if (::access(lock.c_str(), F_OK) == 0) GTEST_SKIP() << lock << " exists (a participant of that domain here)";

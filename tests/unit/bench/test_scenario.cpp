@@ -112,6 +112,65 @@ TEST(Scenario, ErrorsNameTheKey) {
   EXPECT_NE(e.find("segments[1].duration"), std::string::npos) << e;
 }
 
+// deploy/bench.sh's default (issue 12, first contact within 10 min): the same seed figures as ch2.yaml at the same
+// speeds and directions, in open and in closed loop, with ch2.yaml's closed-loop bounds, in less than half its time.
+TEST(Scenario, ShippedFirstLookFliesEveryCh2FigureInHalfTheTime) {
+  const std::string dir = std::string(ROTAMAG_BENCH_SOURCE_DIR) + "/deploy/scenarios/";
+  const Scenario full = loadScenario(dir + "ch2.yaml");
+  const Scenario look = loadScenario(dir + "ch2_first_look.yaml");
+  EXPECT_LT(look.duration(), 0.5 * full.duration());
+  EXPECT_LE(look.duration(), 240.0);
+  // Every reported figure of ch2.yaml is in the first look, open and closed, commanded alike, with the same bounds.
+  auto find = [](const Scenario& sc, const std::string& group, bool closed) -> const Segment* {
+    const Segment* last = nullptr;  // fig.8's open-loop row with a bound is its last straight leg
+    for (const auto& s : sc.segments) {
+      if (s.report && s.group() == group && s.closed == closed && !s.recentre) last = &s;
+    }
+    return last;
+  };
+  int figures = 0;
+  for (const auto& f : full.segments) {
+    if (!f.report || f.recentre || f.figure.empty() || f.figure == "square 3 mm") continue;
+    const Segment* l = find(look, f.group(), f.closed);
+    ASSERT_NE(l, nullptr) << f.group() << (f.closed ? " closed" : " open");
+    const Segment* lf = find(full, f.group(), f.closed);
+    if (lf != &f) continue;  // compare the group's last row of each mode
+    ++figures;
+    if (f.closed) {
+      EXPECT_EQ(l->hold, f.hold) << f.name;
+      EXPECT_NEAR(l->pathSpeed(), f.pathSpeed(), 1e-12) << f.name;
+      if (f.straightPath()) {
+        EXPECT_LT((l->pathDirection() - f.pathDirection()).norm(), 1e-4) << f.name;
+      }
+      EXPECT_EQ(l->expect.cross_track_um, f.expect.cross_track_um) << f.name;
+      EXPECT_EQ(l->expect.hold_error_um, f.expect.hold_error_um) << f.name;
+      EXPECT_EQ(l->expect.speed_error, f.expect.speed_error) << f.name;
+      // The closed-loop speed is measured over 15-85 % of the path's expected time: no shorter than ch2.yaml's at
+      // 0.35 mm/s, whose window already starts near the end of the reference's 3.5 s acceleration at the cap.
+      if (f.pathSpeed() >= 0.35e-3) {
+        EXPECT_GE(l->expected_duration, f.expected_duration - 1e-9) << f.name;
+      }
+    } else {
+      EXPECT_LT((l->velocity - f.velocity).norm(), 1e-12) << f.name;
+      EXPECT_EQ(l->expect.speed_error, f.expect.speed_error) << f.name;
+      EXPECT_EQ(l->expect.direction_error_deg, f.expect.direction_error_deg) << f.name;
+      // At least 3.6 s of steady flight in the window (the last 60 %, after the ramp).
+      EXPECT_GE(std::min(0.6 * l->duration, l->end() - l->steadyFrom()), 3.6) << f.name;
+    }
+  }
+  EXPECT_EQ(figures, 10);  // hover, fig.7 +30, fig.7 -30, fig.8, fig.6: open and closed (hover's is the hold)
+  for (size_t i = 1; i < look.segments.size(); ++i) {
+    const auto& s = look.segments[i];
+    if (s.ramp > 0) {
+      EXPECT_LE((s.velocity - look.finalVelocity(static_cast<int>(i) - 1)).norm() / s.ramp, 1e-4) << s.name;
+    }
+    if (s.turn) {
+      EXPECT_NEAR(s.turn->duration, 15.0, 1e-9) << s.name;  // the U-turn at the seed's 0.2 mm/s, as ch2.yaml
+    }
+  }
+  EXPECT_EQ(look.segments.front().velocity.norm(), 0.0);
+}
+
 TEST(Scenario, ShippedCh2MatchesTheSeedExperiments) {
   const Scenario sc = loadScenario(std::string(ROTAMAG_BENCH_SOURCE_DIR) + "/deploy/scenarios/ch2.yaml");
   bool fig6 = false, up30 = false, down30 = false, uturn = false;

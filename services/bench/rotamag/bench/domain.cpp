@@ -44,9 +44,9 @@ bool domainLooksFree(int domain) {
 }
 
 int pickDomainId(int pid) {
-  const int first = 100 + (pid % 100 + 100) % 100;
-  for (int i = 0; i < 100; ++i) {
-    const int d = 100 + (first - 100 + i) % 100;
+  const int first = kBenchDomainFirst + (pid % kBenchDomainCount + kBenchDomainCount) % kBenchDomainCount;
+  for (int i = 0; i < kBenchDomainCount; ++i) {
+    const int d = kBenchDomainFirst + (first - kBenchDomainFirst + i) % kBenchDomainCount;
     if (domainLooksFree(d)) return d;
   }
   return first;

@@ -13,7 +13,13 @@ int sharedMemoryDiscoveryPort(int domain);
 // True if no process on this host uses the domain: nobody holds its UDP discovery port on 127.0.0.1 (the UDP
 // profiles) and nobody holds the lock of its shared-memory discovery port (the shm_only profile).
 bool domainLooksFree(int domain);
-// 100 + pid % 100, moved forward (wrapping in 100..199) past domains that look in use.
+// The bench's domains, 100..129: below the integration tests' (ROTAMAG_INTEGRATION_DOMAIN_BASE 130 + one per test
+// case, to ~192) and the unit DDS tests' 200..232, so a test started after the bench picked its domain cannot
+// land on it (the in-use check below only sees domains already in use), and above the lab's and the README's
+// hand-run domains (0, 3, 7, 8).
+constexpr int kBenchDomainFirst = 100;
+constexpr int kBenchDomainCount = 30;
+// 100 + pid % 30, moved forward (wrapping in 100..129) past domains that look in use.
 int pickDomainId(int pid);
 
 }  // namespace rotamag::bench
