@@ -2,8 +2,11 @@
 # The one bench command: installs what is missing, builds only what the bench runs (the services and the bench,
 # not the test suite), flies the simulated ch.2 scenario (seed figs 6-8) in open and closed loop and shows the
 # table and the picture.
-#   deploy/bench.sh                  # first look: deploy/scenarios/ch2_first_look.yaml, ~4 min of flight
-#   deploy/bench.sh --full           # the full seed scenario: deploy/scenarios/ch2.yaml, ~8 min of flight
+#   deploy/bench.sh                  # first look: deploy/scenarios/ch2_first_look.yaml (235 s of model time) on the
+#                                    # simulated clock (--sim-clock): ~2 min of flight on 2 cores
+#   deploy/bench.sh --full           # the full seed scenario: deploy/scenarios/ch2.yaml on the wall clock, ~8 min
+#   deploy/bench.sh --full --sim-clock                 # the same, in lock-step as fast as the machine computes it
+#   deploy/bench.sh --scenario deploy/scenarios/ch2_first_look.yaml    # the first look paced by the wall clock
 #   deploy/bench.sh --full --viscosity-scale 1.15      # a mismatched fluid needs the full one's re-centring
 #   deploy/bench.sh --rig magnet --sim-clock           # the magnet bench (seed ch.4-5, its own scenario)
 #   BUILD_DIR=build-x OUT_DIR=/tmp/b JOBS=1 deploy/bench.sh --duration-scale 0.2
@@ -21,7 +24,7 @@ cd "$SOURCE_DIR"
 stamp() { printf '[bench] %s (+%d:%02d) %s\n' "$(date +%T)" $((SECONDS / 60)) $((SECONDS % 60)) "$*"; }
 
 # --full is ours; the scenario and the targets follow from the rig and from --device.
-full=0 magnet=0 scenario_given=0 device=0 viscosity=0
+full=0 magnet=0 scenario_given=0 device=0 viscosity=0 sim_clock=0
 args=()
 prev=""
 for a in "$@"; do
@@ -31,6 +34,7 @@ for a in "$@"; do
     --scenario|--scenario=*) scenario_given=1 ;;
     --device|--device=*) device=1 ;;
     --viscosity-scale|--viscosity-scale=*) viscosity=1 ;;
+    --sim-clock) sim_clock=1 ;;
   esac
   if [ "$prev" = "--rig" ] && [ "$a" = "magnet" ]; then magnet=1; fi
   args+=("$a")
@@ -44,7 +48,10 @@ if [ "$magnet" -eq 0 ] && [ "$scenario_given" -eq 0 ]; then
   if [ "$full" -eq 1 ]; then
     args+=(--scenario deploy/scenarios/ch2.yaml)
   else
+    # The simulated clock: the same physics as paced (docs/decisions.md "Simulated clock"), whatever else the
+    # machine is doing, and about twice as fast as the wall clock on two cores.
     args+=(--scenario deploy/scenarios/ch2_first_look.yaml)
+    if [ "$sim_clock" -eq 0 ]; then args+=(--sim-clock); fi
     if [ "$viscosity" -eq 1 ]; then
       echo "[bench] note: the first look has no re-centring between the figures; a fluid the planner does not know" \
            "can carry the device out of the cameras' view before the closed loop: add --full"
@@ -81,7 +88,7 @@ if [ -f "$OUT_DIR/bench.png" ]; then
   stamp "picture: $(cd "$OUT_DIR" && pwd)/bench.png"
 fi
 if [ "$magnet" -eq 0 ] && [ "$scenario_given" -eq 0 ] && [ "$full" -eq 0 ]; then
-  echo "[bench] that was the first look; deploy/bench.sh --full flies the whole seed scenario (ch2.yaml, ~8 min)"
+  echo "[bench] that was the first look (simulated clock); deploy/bench.sh --full flies the whole seed scenario (ch2.yaml, ~8 min, paced)"
 fi
 if [ "$status" -ne 0 ]; then
   echo "[bench] FAILED with exit code $status (see the prefixed log above)" >&2
