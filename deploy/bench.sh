@@ -87,7 +87,7 @@ fi
 if [ -f "$OUT_DIR/bench.png" ]; then
   stamp "picture: $(cd "$OUT_DIR" && pwd)/bench.png"
 fi
-if [ "$magnet" -eq 0 ] && [ "$scenario_given" -eq 0 ] && [ "$full" -eq 0 ]; then
+if [ -f "$OUT_DIR/summary.md" ] && [ "$magnet" -eq 0 ] && [ "$scenario_given" -eq 0 ] && [ "$full" -eq 0 ]; then
   echo "[bench] that was the first look (simulated clock); deploy/bench.sh --full flies the whole seed scenario (ch2.yaml, ~8 min, paced)"
 fi
 if [ "$status" -ne 0 ]; then
