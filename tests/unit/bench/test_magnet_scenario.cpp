@@ -139,7 +139,9 @@ TEST(MagnetScenario, ShippedMagnetComposeFileIsValid) {
   const std::map<std::string, std::string> vars = {{"ROTAMAG_BIN", "/opt/bin"}, {"ROTAMAG_OUT", "/out"},
                                                    {"ROTAMAG_DOMAIN_ID", "7"}, {"ROTAMAG_CONFIG", "/cfg"},
                                                    {"ROTAMAG_SOURCE", "/src"},
-                                                   {"ROTAMAG_PLANT_CONFIG", "/cfg/plant_magnet.yaml"}};
+                                                   {"ROTAMAG_PLANT_CONFIG", "/cfg/plant_magnet.yaml"},
+                                                   // rotamag-bench's default for --rig magnet (--scenario)
+                                                   {"ROTAMAG_SCENARIO", "/src/deploy/scenarios/ch4.yaml"}};
   const auto c = loadCompose(std::string(ROTAMAG_BENCH_SOURCE_DIR) + "/deploy/bench_magnet.compose.yaml", vars);
   EXPECT_EQ(startOrder(c), (std::vector<std::string>{"plant", "motor-drive", "localization", "field-planner", "scenario"}));
   EXPECT_EQ(c.find("plant")->command[2], "/cfg/plant_magnet.yaml");
