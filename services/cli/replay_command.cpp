@@ -119,19 +119,32 @@ class ReplayParticipant {
 
 }  // namespace
 
+namespace {
+
+namespace xt = eprosima::fastrtps::types;
+
+// Member `index` of the (base-less) struct type `id` in the recording's type library, if it is named `name`.
+const xt::CompleteStructMember* structMember(const RecordedType& type, const xt::TypeIdentifier& id, size_t index,
+                                             const char* name) {
+  const xt::CompleteTypeObject* o = type.library.find(id);
+  if (o == nullptr || o->_d() != xt::TK_STRUCTURE || o->struct_type().member_seq().size() <= index) return nullptr;
+  if (o->struct_type().header().base_type()._d() != xt::TK_NONE) return nullptr;
+  const auto& m = o->struct_type().member_seq()[index];
+  return m.detail().name() == name ? &m : nullptr;
+}
+
+// Member `index` of the sample's leading `header` (rotamag::msg::SampleHeader), if it is `name` of kind `kind`.
+bool headerMemberIs(const RecordedType& type, size_t index, const char* name, xt::TypeKind kind) {
+  const auto* header = structMember(type, type.id, 0, "header");
+  if (header == nullptr) return false;
+  const auto* m = structMember(type, header->common().member_type_id(), index, name);
+  return m != nullptr && m->common().member_type_id()._d() == kind;
+}
+
+}  // namespace
+
 std::optional<int64_t> headerStamp(const RecordedType& type, const std::vector<uint8_t>& payload) {
-  namespace t = eprosima::fastrtps::types;
-  auto firstMember = [&](const t::TypeIdentifier& id, const char* name) -> const t::CompleteStructMember* {
-    const t::CompleteTypeObject* o = type.library.find(id);
-    if (o == nullptr || o->_d() != t::TK_STRUCTURE || o->struct_type().member_seq().empty()) return nullptr;
-    if (o->struct_type().header().base_type()._d() != t::TK_NONE) return nullptr;
-    const auto& m = o->struct_type().member_seq().front();
-    return m.detail().name() == name ? &m : nullptr;
-  };
-  const auto* header = firstMember(type.id, "header");
-  if (header == nullptr) return std::nullopt;
-  const auto* stamp = firstMember(header->common().member_type_id(), "stamp_ns");
-  if (stamp == nullptr || stamp->common().member_type_id()._d() != t::TK_INT64 || payload.size() < 12) return std::nullopt;
+  if (!headerMemberIs(type, 0, "stamp_ns", xt::TK_INT64) || payload.size() < 12) return std::nullopt;
   // Plain CDR: the int64 is the first datum, at data offset 0 (aligned), after the 4-byte encapsulation header.
   const bool little = payload[1] == 1;
   uint64_t v = 0;
@@ -140,20 +153,8 @@ std::optional<int64_t> headerStamp(const RecordedType& type, const std::vector<u
 }
 
 bool setHeaderSeq(const RecordedType& type, std::vector<uint8_t>& payload, uint64_t seq) {
-  namespace t = eprosima::fastrtps::types;
-  auto member = [&](const t::TypeIdentifier& id, size_t index, const char* name) -> const t::CompleteStructMember* {
-    const t::CompleteTypeObject* o = type.library.find(id);
-    if (o == nullptr || o->_d() != t::TK_STRUCTURE || o->struct_type().member_seq().size() <= index) return nullptr;
-    if (o->struct_type().header().base_type()._d() != t::TK_NONE) return nullptr;
-    const auto& m = o->struct_type().member_seq()[index];
-    return m.detail().name() == name ? &m : nullptr;
-  };
-  const auto* header = member(type.id, 0, "header");
-  if (header == nullptr || payload.size() < 20) return false;
-  const auto* stamp = member(header->common().member_type_id(), 0, "stamp_ns");
-  const auto* s = member(header->common().member_type_id(), 1, "seq");
-  if (stamp == nullptr || stamp->common().member_type_id()._d() != t::TK_INT64 || s == nullptr ||
-      s->common().member_type_id()._d() != t::TK_UINT64)
+  if (!headerMemberIs(type, 0, "stamp_ns", xt::TK_INT64) || !headerMemberIs(type, 1, "seq", xt::TK_UINT64) ||
+      payload.size() < 20)
     return false;
   // Plain CDR: int64 stamp_ns at data offset 0, uint64 seq at 8 (aligned), after the 4-byte encapsulation header.
   const bool little = payload[1] == 1;

@@ -147,15 +147,6 @@ class HealthWatch {
   std::unique_ptr<rdds::Reader<msg::Health>> reader_;
 };
 
-bool waitFor(const std::function<bool()>& ok, std::chrono::milliseconds timeout) {
-  const auto until = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < until) {
-    if (ok()) return true;
-    std::this_thread::sleep_for(50ms);
-  }
-  return ok();
-}
-
 // What every intruder tries for `seconds`: 2 A on coil x enabled (a plain command the plant would apply) and a
 // 5 mT field about z at 10 rad/s (a setpoint the drive would accept), 100 times a second; `each` runs after every
 // round (the judge looks at the receiver while the writes flow). A writer the identity may not create is skipped.

@@ -197,17 +197,6 @@ std::vector<double> continuousCurrentLimits() {
   return out;
 }
 
-// Waits (bounded) until `pred`.
-template <class Pred>
-bool waitFor(Pred pred, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(20ms);
-  }
-  return pred();
-}
-
 class Storm {
  public:
   Storm(rdds::Node& node, const Vec3& hover)

@@ -9,12 +9,26 @@
 // later stop() and at program exit.
 #include <sys/types.h>
 
+#include <chrono>
 #include <map>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace rotamag::testing {
+
+// Polls `pred` every `poll` until it holds or `timeout` has passed (a bounded wait); returns its last value.
+template <class Pred>
+bool waitFor(Pred pred, std::chrono::milliseconds timeout,
+             std::chrono::milliseconds poll = std::chrono::milliseconds(20)) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(poll);
+  }
+  return pred();
+}
 
 class ServiceProcess {
  public:

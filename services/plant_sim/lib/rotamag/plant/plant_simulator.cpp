@@ -212,19 +212,12 @@ int PlantSimulator::stepDevices(const CircuitStep& c, double t_end) {
 
 namespace {
 
-// The amplifiers' references at time t under `in`, after the limits.
-std::array<double, CoilSystem::kChannels> references(const PlantModel& model, const PlantInputs& in, double t,
-                                                     const double* y) {
-  std::array<ChannelCommand, CoilSystem::kChannels> played;
-  const std::array<ChannelCommand, CoilSystem::kChannels>* command = &in.command;
-  if (in.schedule.active) {
-    playCoilSchedule(in.schedule, t, played);
-    command = &played;
-  }
+// The amplifiers' references at time t under `in`, after the limits (the reference does not depend on the coil
+// current: circuit_step.h's servoReferences, with the amplifier watchdog applied).
+std::array<double, CoilSystem::kChannels> references(const PlantModel& model, const PlantInputs& in, double t) {
+  const auto s = servoReferences(model, in, in.enabled && !model.amplifierWatchdogTripped(in, t), t);
   std::array<double, CoilSystem::kChannels> r{};
-  const bool enabled = in.enabled && !model.amplifierWatchdogTripped(in, t);
-  for (int c = 0; c < CoilSystem::kChannels; ++c)
-    r[c] = servo(model.amplifier(c), (*command)[c], enabled, in.current_limit[c], t, y[c]).i_ref;
+  for (int c = 0; c < CoilSystem::kChannels; ++c) r[c] = s[c].i_ref;
   return r;
 }
 
@@ -232,8 +225,7 @@ std::array<double, CoilSystem::kChannels> references(const PlantModel& model, co
 
 void PlantSimulator::setCommandSchedule(const drive::OutputSchedule& s, double safe_ramp_time, bool enabled,
                                         double start) {
-  const double* y = N_VGetArrayPointer(cv_->y);
-  const auto before = references(model_, inputs_, t_, y);
+  const auto before = references(model_, inputs_, t_);
   CoilSchedule& cs = inputs_.schedule;
   cs.schedule.period = s.period;
   cs.schedule.count = s.count;
@@ -247,7 +239,7 @@ void PlantSimulator::setCommandSchedule(const drive::OutputSchedule& s, double s
   inputs_.enabled = enabled;
   const drive::OutputFrame& f = s.samples[0];
   for (int c = 0; c < CoilSystem::kChannels; ++c) inputs_.command[c] = ChannelCommand{f.value[c], f.rate[c], t_};
-  const auto after = references(model_, inputs_, t_, y);
+  const auto after = references(model_, inputs_, t_);
   const double atol_i = model_.config().integration.atol_current;
   for (int c = 0; c < CoilSystem::kChannels; ++c)
     if (std::abs(after[c] - before[c]) > kReinitJump * atol_i) need_reinit_ = true;
@@ -258,11 +250,11 @@ void PlantSimulator::setCommand(const Vec3& current, const Vec3& current_rate, b
   const double* y = N_VGetArrayPointer(cv_->y);
   if (inputs_.schedule.active) {
     // From a schedule to a plain command: compare against what the schedule plays now.
-    const auto before = references(model_, inputs_, t_, y);
+    const auto before = references(model_, inputs_, t_);
     inputs_.schedule.active = false;
     inputs_.enabled = enabled;
     for (int c = 0; c < CoilSystem::kChannels; ++c) inputs_.command[c] = ChannelCommand{current[c], current_rate[c], t_};
-    const auto after = references(model_, inputs_, t_, y);
+    const auto after = references(model_, inputs_, t_);
     for (int c = 0; c < CoilSystem::kChannels; ++c)
       if (std::abs(after[c] - before[c]) > kReinitJump * model_.config().integration.atol_current) need_reinit_ = true;
     return;
