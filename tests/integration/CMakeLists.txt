@@ -141,7 +141,7 @@ if(TARGET rotamag-motor-drive)
   add_dependencies(integration_magnet_bench rotamag-bench rotamag-magnet-scenario rotamag-plant-sim rotamag-motor-drive
                    rotamag-field-planner)
   rotamag_integration_test(integration_magnet_bench MagnetBench.Ch4ScenarioEndToEnd)
-  set_tests_properties(integration_magnet_bench.MagnetBench.Ch4ScenarioEndToEnd PROPERTIES RESOURCE_LOCK stack TIMEOUT 900)
+  set_tests_properties(integration_magnet_bench.MagnetBench.Ch4ScenarioEndToEnd PROPERTIES RESOURCE_LOCK stack TIMEOUT 600)
 endif()
 
 # Monitoring (issue 11): the `rotamag` CLI's topics / echo / hz against a publisher in the test (types learnt on

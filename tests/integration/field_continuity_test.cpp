@@ -29,14 +29,6 @@ constexpr uint32_t kVoltageSaturation = 1u << 1;  // CoilState.fault_flags (idl/
 constexpr uint32_t kCurrentLimit = 1u << 0;
 constexpr uint32_t kCommandExpired = 1u << 3;
 
-uint64_t counter(const BenchStack& s, const std::string& service, const std::string& name) {
-  uint64_t v = 0;
-  for (const auto& h : s.healthOf(service))
-    for (const auto& c : h.counters())
-      if (c.name().to_string() == name) v = std::max<uint64_t>(v, c.value());
-  return v;
-}
-
 struct HoverFigures {
   double drift = 0;  // [m] z end - start over the record
   double trend = 0;  // [m] fitted z velocity x span
@@ -60,7 +52,7 @@ HoverFigures hover(const std::string& name, bool stall, double stream_horizon = 
   s.waitReady();
   s.sendVelocity(Vec3::Zero());
   s.advance(6);
-  const uint64_t resyncs_before = counter(s, "plant-sim", "resyncs");
+  const uint64_t resyncs_before = s.healthCounter("plant-sim", "resyncs");
   std::atomic<bool> done{false};
   std::atomic<int> stalls{0};
   std::thread stopper;
@@ -88,8 +80,8 @@ HoverFigures hover(const std::string& name, bool stall, double stream_horizon = 
   f.trend = fitVelocity(rec).z() * f.span;
   f.stalls = stalls;
   s.advance(0.5);  // the last health report
-  f.expired = counter(s, "coil-drive", "stream_expired");
-  f.resyncs = counter(s, "plant-sim", "resyncs") - resyncs_before;
+  f.expired = s.healthCounter("coil-drive", "stream_expired");
+  f.resyncs = s.healthCounter("plant-sim", "resyncs") - resyncs_before;
   std::printf("%s: z drift %.2f um, trend %.2f um over %.1f s, %d stalls of 80 ms, stream ran out %llu times, plant "
               "dropped lag %llu times\n",
               name.c_str(), f.drift * 1e6, f.trend * 1e6, f.span, f.stalls, static_cast<unsigned long long>(f.expired),
@@ -173,7 +165,7 @@ TEST(FieldContinuity, LongDriveStallGoesToZeroAndResumesCleanly) {
   auto d = s.latestDrive();
   ASSERT_TRUE(d.has_value());
   EXPECT_EQ(d->mode(), msg::DRIVE_RUNNING);
-  EXPECT_GE(counter(s, "coil-drive", "stream_expired"), 1u) << "the stall is not reported on health";
+  EXPECT_GE(s.healthCounter("coil-drive", "stream_expired"), 1u) << "the stall is not reported on health";
   bool reported = d->last_error().to_string().find("stream ran out") != std::string::npos;
   for (const auto& h : s.healthOf("coil-drive"))
     reported |= h.last_error().to_string().find("stream ran out") != std::string::npos;

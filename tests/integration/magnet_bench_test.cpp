@@ -40,13 +40,11 @@ TEST(MagnetBench, Ch4ScenarioEndToEnd) {
                        {binDir() + "/rotamag-bench", "--rig", "magnet", "--sim-clock", "--domain", domain, "--out", out,
                         "--no-colour"},
                        env, out + "/bench.log");
-  // ~190 s of model time; the lock-step runs it in about a minute on an idle machine when the gate does not stall.
-  // About half the runs stall it: the scenario's planner-status reader comes up one sample short every few planner
-  // steps and waits out the 250 ms give-up (~1 600 re-bases, 8 min in a -j3 suite; 12 min under extra load; known
-  // defect, docs/bench.md). Bounded: 14 min (ctest's TIMEOUT is 15).
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(14);
+  // ~190 s of model time; the lock-step runs it in 75 s in a busy suite (docs/bench.md "Simulated-clock note":
+  // the gate's planner-status stall that took it to 8-12 min is fixed). Bounded: 6 min (ctest's TIMEOUT is 10).
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(6);
   while (bench.running() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  ASSERT_FALSE(bench.running()) << "the bench did not finish within 14 min\n" << bench.logTail();
+  ASSERT_FALSE(bench.running()) << "the bench did not finish within 6 min\n" << bench.logTail();
   const int code = bench.stop();
   std::ifstream in(out + "/summary.json");
   ASSERT_TRUE(in.good()) << "no summary.json (exit " << code << ")\n" << bench.logTail();

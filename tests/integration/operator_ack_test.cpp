@@ -64,14 +64,6 @@ CliResult runCli(const std::string& scratch, const std::vector<std::string>& arg
 
 bool contains(const std::string& s, const std::string& needle) { return s.find(needle) != std::string::npos; }
 
-uint64_t healthCounter(const BenchStack& s, const std::string& service, const std::string& counter) {
-  uint64_t v = 0;
-  for (const msg::Health& h : s.healthOf(service))
-    for (const auto& c : h.counters())
-      if (c.name().to_string() == counter) v = std::max<uint64_t>(v, c.value());
-  return v;
-}
-
 }  // namespace
 
 // velocity: the example (80 mm/s against max_speed 2 mm/s) is rejected with the planner's reason and
@@ -301,9 +293,10 @@ TEST(OperatorAck, TeleopMovesTheSwimmerAndReleaseOrKillStopsIt) {
               v_off.y() * 1e3, v_off.z() * 1e3, s.plannerFreeSinkingSpeed() * 1e3);
   EXPECT_NEAR(-v_off.z(), s.plannerFreeSinkingSpeed(), 0.15 * s.plannerFreeSinkingSpeed());
   EXPECT_LT(v_off.head<2>().norm(), 0.25 * speed) << "still driven";
-  auto timeouts = [&](uint64_t n) {  // health comes at 1 Hz
-    return waitFor("the planner's velocity_timeouts count", 5,
-                   [&] { return healthCounter(s, "field-planner", "velocity_timeouts") >= n; });
+  auto timeouts = [&](uint64_t n) {  // health comes at 1 Hz of wall time, whatever the model time does
+    EXPECT_TRUE(s.awaitHealthCounter("field-planner", "velocity_timeouts", n))
+        << "the planner's velocity_timeouts count did not reach " << n << " within 10 s of wall time\n"
+        << teleop.logTail() << s.logs();
   };
   timeouts(1);
 

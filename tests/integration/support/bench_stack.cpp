@@ -390,6 +390,24 @@ std::vector<msg::Health> BenchStack::healthOf(const std::string& service) const 
   return out;
 }
 
+uint64_t BenchStack::healthCounter(const std::string& service, const std::string& counter) const {
+  uint64_t v = 0;
+  for (const msg::Health& h : healthOf(service))
+    for (const auto& c : h.counters())
+      if (c.name().to_string() == counter) v = std::max<uint64_t>(v, c.value());
+  return v;
+}
+
+bool BenchStack::awaitHealthCounter(const std::string& service, const std::string& counter, uint64_t n,
+                                    double wall_seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(wall_seconds);
+  while (healthCounter(service, counter) < n) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    advance(0.01);
+  }
+  return true;
+}
+
 std::string BenchStack::logs() const {
   std::string s;
   for (const ServiceProcess* p : {plant_.get(), drive_.get(), planner_.get(), standby_.get(), localization_.get()})

@@ -109,6 +109,13 @@ class BenchStack {
   std::optional<msg::DriveStatus> latestDrive() const;
   std::optional<msg::CoilCommand> latestCommand() const;
   std::vector<msg::Health> healthOf(const std::string& service) const;
+  // The largest value of `counter` that `service` has published on rotamag/health (0 if none).
+  uint64_t healthCounter(const std::string& service, const std::string& counter) const;
+  // Advances the test's time in 10 ms steps until `service` publishes `counter` >= n, for at most
+  // `wall_seconds` of wall time: health is paced by the wall clock (1 Hz), not by model time, so a bound in model
+  // time is met before the next health sample on a fast simulated clock. True if it came.
+  bool awaitHealthCounter(const std::string& service, const std::string& counter, uint64_t n,
+                          double wall_seconds = 10.0);
 
   std::string logs() const;   // tails of every service log, for failure messages
 

@@ -293,6 +293,32 @@ TEST_F(NodeTest, CommandWrittenBeforeStartIsDroppedAndCounted) {
   EXPECT_EQ(b.counter("commands_from_before_start"), 1u);
 }
 
+// Lock-step reader gate (Node::awaitCounts): a sample written before the reader matched is re-based once; a
+// sample for the next tick that has already arrived (peers answer a tick concurrently) must not undo that re-base,
+// or the reader is one short at the next tick and waits out the give-up again (the magnet bench's stall, stop 21).
+TEST_F(NodeTest, LockstepReBaseSurvivesASampleThatArrivedEarly) {
+  ::setenv("ROTAMAG_CLOCK", "sim", 1);
+  Node a(uniqueService("gate-a"));
+  const std::string t = uniqueTopic("gate");
+  auto w = a.makeWriter<VelocityCommandPubSubType>(t, "stream");
+  VelocityCommand v;
+  ASSERT_TRUE(w->write(v));  // before any reader: never seen by b
+  Node b(uniqueService("gate-b"));
+  auto r = b.makeReader<VelocityCommandPubSubType>(t, "stream");
+  ASSERT_TRUE(r->waitForMatch(5s));
+  ASSERT_TRUE(w->waitForMatch(5s));
+  const std::atomic<bool> no_stop{false};
+  EXPECT_EQ(b.awaitCounts({{t, 1}}, 50ms, &no_stop), 1) << "the missed sample is re-based";
+  // Tick k's totals promise 2; the sample of tick k+1 is already here too.
+  ASSERT_TRUE(w->write(v));
+  ASSERT_TRUE(w->write(v));
+  ASSERT_TRUE(eventually([&] { return r->received() == 2u; }, 5s));
+  EXPECT_EQ(b.awaitCounts({{t, 2}}, 50ms, &no_stop), 0);
+  // Tick k+1's totals: 3 written, 2 of them seen, 1 re-based: nothing is missing.
+  EXPECT_EQ(b.awaitCounts({{t, 3}}, 50ms, &no_stop), 0) << "the early sample undid the re-base";
+  ::unsetenv("ROTAMAG_CLOCK");
+}
+
 TEST_F(NodeTest, DeletingNodeUnmatchesPeerPromptly) {
   Node a(uniqueService("stay"));
   const std::string t = uniqueTopic("unmatch");

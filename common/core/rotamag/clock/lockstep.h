@@ -68,7 +68,7 @@ class Barrier {
 
 // How many samples a reader of `topic` still lacks: totals[topic] - offset - processed (0 if none).
 uint64_t shortfall(const Counts& totals, const std::string& topic, uint64_t processed, uint64_t offset);
-// The offset after a satisfied (or given-up) check: what of the totals this reader will never see.
+// The offset after a given-up check (a re-base): what of the totals this reader will never see.
 uint64_t settledOffset(const Counts& totals, const std::string& topic, uint64_t processed);
 
 // Topics the lock-step does not count: liveliness and health run on the wall clock, and the clock's own topics.

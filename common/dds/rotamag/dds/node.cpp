@@ -577,9 +577,11 @@ int Node::awaitCounts(const lockstep::Counts& totals, std::chrono::nanoseconds g
     }
     impl_->processed_cv.wait_for(lock, std::chrono::milliseconds(1));
   }
-  if (rebased >= 0)
-    for (const auto& c : impl_->counts)
-      if (!c->writer && c->counted && c->alive.load()) c->offset = lockstep::settledOffset(totals, c->topic, c->n.load());
+  // The offsets change only at a re-base. Re-settling them after a satisfied check (as this did until stop 21) put
+  // an offset back to 0 whenever a sample for the next tick had already arrived (n ahead of the totals, which is
+  // normal: peers answer the same tick concurrently), so a reader that had missed one sample at start-up was one
+  // short again at the next quiet tick and waited out the give-up: the magnet bench's planner-status stall
+  // (docs/bench.md). The totals never decrease (every incarnation's counts stay in them, rotamag/clock/lockstep.h).
   impl_->count_waiters.fetch_sub(1);
   return rebased;
 }
