@@ -34,13 +34,6 @@ struct CliResult {
   std::string output;  // stdout and stderr
 };
 
-std::string readFile(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
 // Runs `rotamag args...` while `tick` lets the stack's time pass (the lock-step does not move without the
 // test); bounded: 60 s of wall time. Without a --timeout of the test's own, the answer may take up to 20 s of
 // wall time: the CLI's 2 s default is an operator's, and on a loaded machine the answer once took longer
@@ -57,7 +50,7 @@ CliResult runCli(const std::string& scratch, const std::vector<std::string>& arg
   while (cli.running() && std::chrono::steady_clock::now() < end) tick();
   CliResult r;
   r.rc = cli.stop(1.0);
-  r.output = readFile(log);
+  r.output = slurp(log);
   return r;
 }
 

@@ -38,16 +38,10 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using nlohmann::json;
 using rotamag::testing::binDir;
+using rotamag::testing::slurp;
 using rotamag::testing::ddsEnvironment;
 using rotamag::testing::scratchDir;
 using rotamag::testing::ServiceProcess;
-
-std::string slurp(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
 
 int domainId() {
   const char* d = std::getenv("ROTAMAG_DOMAIN_ID");

@@ -27,13 +27,6 @@ using namespace std::chrono_literals;
 
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
 // The serialized size of one sample as it goes on the wire (CDR data plus the 4-byte encapsulation header).
 uint32_t cdrSize(rotamag::msg::CoilState& s) {
   rotamag::msg::CoilStatePubSubType t;

@@ -33,6 +33,7 @@ namespace s = rotamag::testing::samples;
 namespace msg = rotamag::msg;
 using namespace std::chrono_literals;
 using rotamag::testing::binDir;
+using rotamag::testing::slurp;
 using rotamag::testing::ddsEnvironment;
 using rotamag::testing::scratchDir;
 using rotamag::testing::udpOnlyProfiles;
@@ -41,13 +42,6 @@ struct CliResult {
   int exit_code = -1;  // -signal if killed
   std::string out, err;
 };
-
-std::string slurp(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
 
 // Runs build/bin/rotamag with `args` (environment: this process's, then ddsEnvironment(), then `extra_env`),
 // stdout and stderr to files; waits at most `limit`, then SIGKILLs it by PID. Everything the child needs is

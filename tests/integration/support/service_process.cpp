@@ -333,6 +333,13 @@ std::string ServiceProcess::logTail(size_t bytes) const {
 std::string binDir() { return ROTAMAG_TEST_BIN_DIR; }
 std::string sourceDir() { return ROTAMAG_TEST_SOURCE_DIR; }
 
+std::string slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
 std::string scratchDir(const std::string& test_name) {
   std::filesystem::path p = std::filesystem::path(ROTAMAG_TEST_SCRATCH_DIR) / test_name;
   std::filesystem::remove_all(p);

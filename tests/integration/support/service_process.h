@@ -88,6 +88,8 @@ size_t sweepDeferred();
 // The binaries folder (build/bin) and source folder, from compile definitions.
 std::string binDir();
 std::string sourceDir();
+// The whole file as a string (empty if it cannot be read): logs and outputs for assertions and failure messages.
+std::string slurp(const std::string& path);
 // A fresh scratch folder for this test (under the build tree), created empty.
 std::string scratchDir(const std::string& test_name);
 // Every DDS participant in tests stays on this machine: the project profile (SHM + 127.0.0.1).
