@@ -5,7 +5,7 @@ port: sim                  # sim: rotamag/magnet/command to the plant simulator 
                            # over SocketCAN + robot arm (section canopen below; docs/drive.md "canopen port")
 rate_hz: 1000              # loop rate = rotamag/magnet/command rate
 status_rate_hz: 50         # rotamag/magnet/drive_status
-watchdog_timeout: 0.08     # [s] no valid setpoint for this long while running -> spin to zero and retract
+watchdog_timeout: 0.08     # [s] no valid setpoint for this long while running -> retract (spinning at retract.spin_rate)
                            # (4 periods of the 50 Hz setpoint stream: the planner's loss acted on within
                            # 100 ms; run with --realtime so a loaded PC does not trip it falsely)
 shutdown_ramp_time: 15.0   # [s] SIGINT/SIGTERM: retracted within this; must cover the worst case under the limits
@@ -35,8 +35,10 @@ stream:                    # streamed output (docs/drive.md "Streamed output"), 
                            # past the horizon (a stalled drive): keep spinning at the last rate (ch.4 eq 22),
                            # hold the orientation, move to retract.position at <= limits.max_speed per axis
 
-retract:                   # the safe state: no spin, here (a stopped magnet pulls hardest)
+retract:                   # the safe state: go here spinning far above step-out, stop the spin here
   position: [0.0, 0.0, 0.28]
+  spin_rate: 125.0         # [rad/s] on the way (ch.4 eq 22: the mean force of a magnet spinning far above the
+                           # device's step-out vanishes; a stopped magnet pulls hardest); 0 = brake at once
   rotation_axis: [1, 0, 0] # world spin axis at start
 
 speed_law:                 # speed_law 1 (ch.5 eq 3) without a device position in the setpoint: the direction from

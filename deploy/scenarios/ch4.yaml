@@ -110,6 +110,16 @@ segments:
         expect: {perpendicular_deg: 2.0, axis_error_deg: 2.0, end_within_mm: 15}   # the issue's 2 deg
 
   # ---- (c) fig.7(b): the rectangular detour (the seed's 3.16 and 9.47 mm/s; the jog scaled to 60 mm) ---------
+  # (d) ends with the drive's retract (the path's end), so the magnet first comes back over the sphere and takes the
+  # detour's axis, spinning slowly, so the straight leg is flown settled, not while the magnet is still arriving.
+  - name: place the magnet over the detour's start
+    task:
+      placement: trajectory
+      trajectory: [{position_mm: [-10, 0, 150]}]
+      field_axis: [0, 1, 0]
+      direction: [1, 0, 0]
+      spin_rate: 0.05
+    duration: 5
   - name: detour
     figure: ch.4 fig.7(b)
     task:
@@ -127,7 +137,7 @@ segments:
     duration: 46
     rows:
       - name: (c) detour, straight leg
-        window: [5, 9.4]        # after the magnet came over from (b) and its axis caught up (<= 1 rad/s)
+        window: [2, 9.4]        # the magnet in place already; 2 s for the sphere to take the new rate
         expect: {axis_error_deg: 0.5, min_speed_mm_s: 1.4}
       - name: (c) detour, up-across-down
         window: [9.6, 34.8]

@@ -126,7 +126,8 @@ if(TARGET rotamag-motor-drive)
   target_link_libraries(integration_magnet_rig PRIVATE rotamag_test_support GTest::gtest_main)
   add_dependencies(integration_magnet_rig rotamag-plant-sim rotamag-motor-drive rotamag-field-planner)
   foreach(t MagnetRig.RelativePlacementRollsTheSphereWithTheFieldAxisHeld MagnetRig.TrajectoryDetourKeepsTheFieldAxisAndTheSpeed
-            MagnetRig.PlannerKilledDriveRetracts MagnetRig.LateralLawForceMatchesTheSpinLaw
+            MagnetRig.PlannerKilledDriveRetracts MagnetRig.RetractSpinsFarAboveStepOutAndTheMeanForceVanishes
+            MagnetRig.LateralLawForceMatchesTheSpinLaw
             MagnetRig.LateralSearchStaysSynchronousAndPullsLess MagnetRig.CapsuleInTheLumenAtTheSeedPositions
             MagnetRig.CurvedLumenWithAFixedActuatorAxis)
     rotamag_integration_test(integration_magnet_rig ${t})
@@ -178,7 +179,7 @@ if(TARGET rotamag-motor-drive)
   add_executable(integration_magnet_faults magnet_faults_test.cpp)
   target_link_libraries(integration_magnet_faults PRIVATE rotamag_test_support GTest::gtest_main)
   add_dependencies(integration_magnet_faults rotamag-plant-sim rotamag-motor-drive rotamag-field-planner)
-  foreach(t MagnetFaults.PlannerKilledDuringRollDriveBrakesAndRetracts
+  foreach(t MagnetFaults.PlannerKilledDuringRollDriveSpinsUpAndRetracts
             MagnetFaults.DriveKilledDuringRollMagnetSpinsOnToTheRetractPoint)
     rotamag_integration_test(integration_magnet_faults ${t})
     set_tests_properties(integration_magnet_faults.${t} PROPERTIES RESOURCE_LOCK stack)

@@ -3,9 +3,10 @@
 // and the planner --realtime like the coil rows' drive and planner. The magnet rolls the sphere (ch.4 fig.6(a):
 // 15 cm above it, 1.2 rad/s); one service is SIGKILLed. "Safe" for a magnet is not a zero output: a stopped
 // magnet near the device pulls hardest (ch.4, the force-safety paragraph before eq 22), so
-//   - planner killed: the motor drive's watchdog (0.08 s, deploy/config/motor_drive.yaml) brakes the spin and
-//     drives the magnet to the retract point (mode watchdog, retracting; rotamag/magnet/command, drive_status).
-//     Measured from the drive's own stamps: kill -> the first braked command, and the last setpoint -> it (the
+//   - planner killed: the motor drive's watchdog (0.08 s, deploy/config/motor_drive.yaml) spins the magnet up to
+//     retract.spin_rate, far above the sphere's step-out (ch.4 eq 22), and drives it to the retract point, where
+//     the spin brakes (mode watchdog, retracting; rotamag/magnet/command, drive_status).
+//     Measured from the drive's own stamps: kill -> the first spun-up command, and the last setpoint -> it (the
 //     watchdog's mechanism). Restarted, the planner stays idle: the drive holds the retract point without a spin
 //     until a new operator command, which the planner answers and the drive follows.
 //   - motor drive killed: the plant plays the last streamed command (stream.horizon 0.12 s), then spins on at the
@@ -238,8 +239,9 @@ std::string fileText(const std::string& path) {
 
 }  // namespace
 
-// The planner SIGKILLed while the magnet rolls the sphere: the drive's watchdog brakes the spin and retracts.
-TEST(MagnetFaults, PlannerKilledDuringRollDriveBrakesAndRetracts) {
+// The planner SIGKILLed while the magnet rolls the sphere: the drive's watchdog spins up past step-out and
+// retracts.
+TEST(MagnetFaults, PlannerKilledDuringRollDriveSpinsUpAndRetracts) {
   MagnetStackOptions o;
   o.name = "magnet_fault_planner";
   o.sim_clock = false;  // paced, as on a rig; the drive and the planner --realtime
@@ -262,12 +264,12 @@ TEST(MagnetFaults, PlannerKilledDuringRollDriveBrakesAndRetracts) {
   int64_t last_setpoint = 0;
   for (const auto& r : rec.setpoints())
     if (r.stamp < kill_ns) last_setpoint = std::max(last_setpoint, r.stamp);
-  const CommandRec* braked = nullptr;
+  const CommandRec* braked = nullptr;  // the watchdog's first command (the spin leaves the task's rate)
   const auto commands = rec.commands();
   for (const auto& c : commands)
-    // The watchdog's first tick: the spin slews down (500 rad/s^2: 0.5 rad/s per tick) and the schedule heads up
-    // to the retract point (0.2 m/s^2: 1.4 mm over the 0.12 s horizon; 0 while rolling level).
-    if (c.stamp > kill_ns && std::abs(c.spin_rate) < 0.9 * kRate && c.end_position.z() > c.position.z() + 0.5e-3) {
+    // The watchdog's first tick: the spin slews up towards retract.spin_rate (500 rad/s^2: 0.5 rad/s per tick) and
+    // the schedule heads up to the retract point (0.2 m/s^2: 1.4 mm over the 0.12 s horizon; 0 while rolling level).
+    if (c.stamp > kill_ns && std::abs(c.spin_rate) > 1.1 * kRate && c.end_position.z() > c.position.z() + 0.5e-3) {
       braked = &c;
       break;
     }
@@ -281,18 +283,18 @@ TEST(MagnetFaults, PlannerKilledDuringRollDriveBrakesAndRetracts) {
   const MagnetRec* plant_braked = nullptr;
   const auto magnets = rec.magnets();
   for (const auto& m : magnets)
-    if (m.stamp > kill_ns && std::abs(m.spin_rate) < 0.5 * kRate) {
+    if (m.stamp > kill_ns && std::abs(m.spin_rate) > 2 * kRate) {
       plant_braked = &m;
       break;
     }
   ASSERT_GT(last_setpoint, 0) << s.logs();
-  ASSERT_NE(braked, nullptr) << "no braking, retracting command after the planner's kill\n" << s.logs();
+  ASSERT_NE(braked, nullptr) << "no spun-up, retracting command after the planner's kill\n" << s.logs();
   ASSERT_NE(watchdog, nullptr) << "the drive never reported its watchdog\n" << s.logs();
-  ASSERT_NE(plant_braked, nullptr) << "the plant's magnet never braked\n" << s.logs();
+  ASSERT_NE(plant_braked, nullptr) << "the plant's magnet never spun up\n" << s.logs();
   const double kill_to_act = sec(braked->stamp - kill_ns), setpoint_to_act = sec(braked->stamp - last_setpoint);
   std::printf("[fault] magnet planner  roll  watchdog %.2f s: drive acted %.3f s after SIGKILL (%.3f s after the last "
-              "setpoint; seen at the test %.3f s), drive_status watchdog %.3f s (seen %.3f s), plant's spin below "
-              "half %.3f s (seen %.3f s; the magnet %.2f mm higher than while rolling)\n",
+              "setpoint; seen at the test %.3f s), drive_status watchdog %.3f s (seen %.3f s), plant's spin above "
+              "twice %.3f s (seen %.3f s; the magnet %.2f mm higher than while rolling)\n",
               kWatchdog, kill_to_act, setpoint_to_act, sec(braked->arrival - kill_ns), sec(watchdog->stamp - kill_ns),
               sec(watchdog->arrival - kill_ns), sec(plant_braked->stamp - kill_ns),
               sec(plant_braked->arrival - kill_ns), (plant_braked->position.z() - magnet_before.z()) * 1e3);
@@ -305,11 +307,12 @@ TEST(MagnetFaults, PlannerKilledDuringRollDriveBrakesAndRetracts) {
   EXPECT_LT((watchdog->target - kRetract).norm(), 1e-9) << "retracting, but not to the retract point";
   // drive_status every 20th tick (50 Hz); one lost best-effort sample allowed.
   EXPECT_LE(sec(watchdog->stamp - braked->stamp), 2 * 0.02 + 0.002) << "drive_status comes at 50 Hz";
-  // The plant: the spin braked within a few ticks (1.2 rad/s at 500 rad/s^2: 2.4 ms) and the magnet moving away.
+  // The plant: the spin doubled within a few ticks (1.2 rad/s at 500 rad/s^2: 2.4 ms) and the magnet moving away,
+  // spinning at retract.spin_rate (125 rad/s in motor_drive.yaml: up within 0.25 s, the record runs 0.6 s).
   EXPECT_LE(sec(plant_braked->stamp - braked->stamp), 0.0024 + kStatePeriod + 0.002);
   const MagnetRec& last = magnets.back();
   EXPECT_GT(last.position.z() - magnet_before.z(), 5e-3) << "the magnet is not moving away";
-  EXPECT_LT(std::abs(last.spin_rate), 1e-9);
+  EXPECT_NEAR(std::abs(last.spin_rate), 125.0, 1e-6) << "not spinning far above step-out on the way";
 
   // Restart: the planner comes up without a task; the drive reaches the retract point and holds it, no spin,
   // no setpoint, until a new operator command.

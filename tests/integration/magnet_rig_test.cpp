@@ -129,7 +129,8 @@ TEST(MagnetRig, TrajectoryDetourKeepsTheFieldAxisAndTheSpeed) {
 }
 
 // Killing the planner: the motor drive's watchdog (0.08 s, motor_drive.yaml) starts its safe action — retract
-// (brake the spin, rise to the retract point: docs/drive.md "Safe state") — and the magnet ends there, still.
+// (rise to the retract point spinning far above step-out, brake there: docs/drive.md "Safe state") — and the
+// magnet ends there, still.
 TEST(MagnetRig, PlannerKilledDriveRetracts) {
   MagnetStack stack({"magnet_rig_planner_killed"});
   stack.waitReady();
@@ -271,6 +272,64 @@ TEST(MagnetRig, LateralLawForceMatchesTheSpinLaw) {
 // stays under the magnet's reach for the whole search. Afterwards: mostly synchronous well above eq 20's constant
 // spin limit, as fast as a constant spin of the same mean rate, and pulled less than by it and at most half as hard
 // as by a slow synchronous constant spin.
+// The safe state's spin (ch.4 eq 22): the planner killed while the magnet rolls the sphere, the drive's watchdog
+// retracts the magnet spinning at retract.spin_rate (125 rad/s in motor_drive.yaml, far above the sphere's
+// step-out) and brakes only at the retract point. Spinning that fast, the sphere's moment stands nearly still and
+// the magnetic force averaged over whole revolutions nearly vanishes, where a stopped magnet at the same distance
+// pulls with up to the aligned dipoles' 3 mu0 m_a m_d / (2 pi d^4) (independent of the plant's field model).
+TEST(MagnetRig, RetractSpinsFarAboveStepOutAndTheMeanForceVanishes) {
+  constexpr double kRetractSpin = 125.0;  // deploy/config/motor_drive.yaml retract.spin_rate
+  MagnetStack stack({"magnet_rig_retract_spin"});
+  stack.waitReady();
+  stack.sendTask(rollTask(Vec3::UnitX(), 1.0));
+  stack.advance(5.0);
+  auto d = stack.latestDrive();
+  ASSERT_TRUE(d && !d->retracting() && d->spin_rate() > 0.5) << stack.logs();
+  stack.planner()->kill9();
+  const auto rec = stack.record(2.0);  // the watchdog (0.08 s), the spin-up (~0.25 s) and the first of the rise
+  ASSERT_GT(rec.size(), 200u) << stack.logs();
+  // The window: from the sample where the spin is up to whole revolutions later (as many as the record holds).
+  std::size_t first = 0;
+  while (first < rec.size() && std::abs(rec[first].spin_rate) < 0.99 * kRetractSpin) ++first;
+  ASSERT_LT(first, rec.size()) << "the magnet never spun up to retract.spin_rate\n" << stack.logs();
+  const double revolutions = std::floor((rec.back().t - rec[first].t) * kRetractSpin / (2 * kPi));
+  ASSERT_GE(revolutions, 10.0) << "too short a record at full spin";
+  const double t_end = rec[first].t + revolutions * 2 * kPi / kRetractSpin;
+  Vec3 mean_force = Vec3::Zero();
+  double mean_aligned = 0, min_spin = kRetractSpin, rise = 0;
+  int n = 0;
+  for (std::size_t i = first; i < rec.size() && rec[i].t <= t_end; ++i, ++n) {
+    const double dist = (rec[i].magnet - rec[i].device).norm();
+    mean_force += rec[i].force;
+    mean_aligned += 3 * kMu0 * kMa * kMd / (2 * kPi * std::pow(dist, 4));
+    min_spin = std::min(min_spin, std::abs(rec[i].spin_rate));
+    rise = rec[i].magnet.z() - rec[first].magnet.z();
+  }
+  mean_force /= n;
+  mean_aligned /= n;
+  const double travel = (rec.back().device - rec.front().device).norm();
+  std::printf("retract spin: %.0f revolutions at >= %.1f rad/s while the magnet rose %.1f mm: mean force |f| = %.3g N "
+              "(x %.3g, y %.3g, z %.3g), a stopped aligned magnet at the same distances %.3g N (ratio %.3f); the "
+              "sphere moved %.2f mm in the 2 s\n",
+              revolutions, min_spin, rise * 1e3, mean_force.norm(), mean_force.x(), mean_force.y(), mean_force.z(),
+              mean_aligned, mean_force.norm() / mean_aligned, travel * 1e3);
+  EXPECT_GT(min_spin, 0.95 * kRetractSpin) << "the spin was not held on the way";
+  EXPECT_GT(rise, 5e-3) << "the magnet did not rise while spinning";
+  EXPECT_LT(mean_force.norm(), 0.1 * mean_aligned) << "the mean force did not vanish (ch.4 eq 22)";
+  EXPECT_LT(travel, 2 * kRadius) << "the sphere was dragged along";
+  // Then the retract point, and the spin stops there.
+  bool at_retract = false;
+  for (int i = 0; i < 200 && !at_retract; ++i) {
+    stack.advance(0.1);
+    d = stack.latestDrive();
+    at_retract = d && d->at_retract();
+  }
+  EXPECT_TRUE(at_retract) << stack.logs();
+  const auto last = stack.latest();
+  ASSERT_TRUE(last);
+  EXPECT_EQ(last->spin_rate, 0.0);
+}
+
 TEST(MagnetRig, LateralSearchStaysSynchronousAndPullsLess) {
   const double k = sphereK(0.15);
   // A search that starts near K and moves on quickly (the shipped one starts at 0.5 rad/s, 3 %/s).

@@ -1,7 +1,9 @@
 // The actuator-motor drive on the drive core: the safe state (watchdog, disable, setpoint stop, shutdown, fault
-// all end retracted with the spin at zero), the port's zero, and the configuration file.
+// all end retracted with the spin at zero; on the way the magnet spins at retract.spin_rate, ch.4 eq 22), the
+// port's zero, and the configuration file.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -29,7 +31,10 @@ void runToWork(MotorRig& rig, double omega) {
 
 // Ticks up to `budget` seconds; returns the time until the allocator is at the safe state (-1: never), and
 // checks the limits on the way.
-double ticksUntilRetracted(MotorRig& rig, double budget) {
+struct RetractSpin {
+  double max = 0, min = 0;  // [rad/s] commanded spin rate while on the way to the retract point
+};
+double ticksUntilRetracted(MotorRig& rig, double budget, RetractSpin* spin = nullptr) {
   const double t0 = rig.now;
   Vec3 v_prev = rig.cmd().velocity;
   double w_prev = rig.cmd().spin_rate;
@@ -43,6 +48,10 @@ double ticksUntilRetracted(MotorRig& rig, double budget) {
     EXPECT_GE(deviceClearance(rig.cfg, c.position), rig.cfg.min_clearance);
     v_prev = c.velocity;
     w_prev = c.spin_rate;
+    if (spin != nullptr && c.position != rig.cfg.retract_position) {
+      spin->max = std::max(spin->max, c.spin_rate);
+      spin->min = std::min(spin->min, c.spin_rate);
+    }
     if (done < 0 && rig.drive.allocator().atZero()) done = rig.now - t0;
   }
   return done;
@@ -57,12 +66,16 @@ TEST(MotorDrive, StartsRetractedAndIdle) {
   EXPECT_TRUE(rig.drive.status().at_retract);
 }
 
-TEST(MotorDrive, WatchdogSpinsDownAndRetracts) {
+TEST(MotorDrive, WatchdogSpinsUpRetractsAndBrakesAtTheRetractPoint) {
   MotorRig rig;
   runToWork(rig, 100);
-  // The planner stops talking: after watchdog_timeout the drive retracts and brakes the spin.
+  // The planner stops talking: after watchdog_timeout the drive retracts spinning at retract.spin_rate (ch.4
+  // eq 22), in the sense it had, and brakes the spin at the retract point.
   const double budget = rig.cfg.watchdog_timeout + worstCaseRetractTime(rig.cfg) + 0.5;
-  const double t = ticksUntilRetracted(rig, budget);
+  RetractSpin spin;
+  const double t = ticksUntilRetracted(rig, budget, &spin);
+  EXPECT_DOUBLE_EQ(spin.max, rig.cfg.retract_spin_rate);
+  EXPECT_GE(spin.min, 0.0) << "the spin passed through zero (a standing magnet) on the way";
   EXPECT_EQ(rig.drive.mode(), DriveMode::kWatchdog);
   EXPECT_EQ(rig.drive.status().watchdog_trips, 1u);
   ASSERT_GT(t, rig.cfg.watchdog_timeout);
@@ -80,8 +93,9 @@ TEST(MotorDrive, WatchdogSpinsDownAndRetracts) {
 }
 
 // Issue 12: with the shipped timing (deploy/config/motor_drive.yaml) the loss of the planner is acted on within
-// 100 ms of its last setpoint: the watchdog trips, the spin starts braking and the magnet starts moving away towards
-// the retract point (a magnet stopped near the device pulls hardest, so moving away is the safe action).
+// 100 ms of its last setpoint: the watchdog trips, the spin starts rising to retract.spin_rate and the magnet starts
+// moving away towards the retract point (a magnet stopped near the device pulls hardest; one spinning far above
+// step-out barely pulls at all, ch.4 eq 22).
 TEST(MotorDrive, ShippedTimingActsOnPlannerLossWithin100ms) {
   MotorRig rig(loadMotorDriveConfig(std::string(ROTAMAG_SOURCE_DIR) + "/deploy/config/motor_drive.yaml"));
   ASSERT_LE(rig.cfg.watchdog_timeout, 0.1);
@@ -99,9 +113,9 @@ TEST(MotorDrive, ShippedTimingActsOnPlannerLossWithin100ms) {
   double acted_at = -1;
   for (int k = 0; k < 1000 && acted_at < 0; ++k) {
     rig.tick();
-    const bool braking = rig.cmd().spin_rate < 30;
+    const bool spinning_up = rig.cmd().spin_rate > 30;  // towards retract.spin_rate, far above step-out
     const bool leaving = (rig.cmd().position - rig.cfg.retract_position).norm() < d0;
-    if (braking && leaving) acted_at = rig.now - last_setpoint;
+    if (spinning_up && leaving) acted_at = rig.now - last_setpoint;
   }
   ASSERT_GT(acted_at, 0) << "the planner's loss was never acted on";
   std::printf("planner loss acted on %.3f s after the last setpoint (watchdog %.3f s)\n", acted_at,
@@ -119,8 +133,12 @@ TEST(MotorDrive, SetpointStopRetractsAndForgetsTheRequest) {
   stop.enable = false;
   rig.drive.applySetpoint(stop, rig.now);
   EXPECT_EQ(rig.drive.mode(), DriveMode::kIdle);
-  EXPECT_GT(ticksUntilRetracted(rig, worstCaseRetractTime(rig.cfg) + 0.1), 0);
+  RetractSpin spin;
+  EXPECT_GT(ticksUntilRetracted(rig, worstCaseRetractTime(rig.cfg) + 0.1, &spin), 0);
+  EXPECT_DOUBLE_EQ(spin.min, -rig.cfg.retract_spin_rate) << "spinning backwards, it retracts spinning backwards";
+  EXPECT_LE(spin.max, 0.0);
   EXPECT_EQ(rig.cmd().position, rig.cfg.retract_position);
+  EXPECT_EQ(rig.cmd().spin_rate, 0);
   EXPECT_EQ(rig.drive.status().requested_spin_rate, 0);
 }
 
@@ -206,7 +224,24 @@ TEST(MotorConfig, ShippedFileLoadsWithTheDocumentedDefaults) {
   EXPECT_EQ(c.workspace_max, Vec3(0.40, 0.40, 0.40));
   EXPECT_EQ(c.device_workspace_max, Vec3(0.30, 0.30, 0.0));
   EXPECT_EQ(c.holder_spin_axis, d.holder_spin_axis);
+  EXPECT_DOUBLE_EQ(c.retract_spin_rate, 125.0);
   EXPECT_GE(c.shutdown_ramp_time, worstCaseRetractTime(c));
+}
+
+// retract.spin_rate left out: as fast as the motor may spin; 0 brakes at once (the magnet rises standing still).
+TEST(MotorConfig, RetractSpinRateDefaultsToTheMotorLimitAndZeroBrakes) {
+  const std::string unset = writeTemp("limits: {max_spin_rate: 60}\nretract: {position: [0, 0, 0.28]}\n");
+  EXPECT_DOUBLE_EQ(loadMotorDriveConfig(unset).retract_spin_rate, 60.0);
+  std::remove(unset.c_str());
+  MotorDriveConfig cfg;
+  cfg.retract_spin_rate = 0;
+  MotorRig rig(cfg);
+  runToWork(rig, 100);
+  rig.drive.applyControl(false, "operator", rig.now);
+  rig.tick(static_cast<int>(0.25 / rig.dt()));  // 100 rad/s braked at 500 rad/s^2: 0.2 s
+  EXPECT_EQ(rig.cmd().spin_rate, 0);
+  EXPECT_GT((rig.cmd().position - rig.cfg.retract_position).norm(), 0.05) << "still on the way, standing";
+  EXPECT_GT(ticksUntilRetracted(rig, worstCaseRetractTime(rig.cfg) + 0.1), 0);
 }
 
 TEST(MotorConfig, BadKeysAndValuesNameTheKey) {
@@ -216,6 +251,8 @@ TEST(MotorConfig, BadKeysAndValuesNameTheKey) {
   };
   for (const Case& c : {Case{"limits: {max_sped: 0.1}\n", "max_sped"}, Case{"limits: {max_speed: -1}\n", "limits.max_speed"},
                         Case{"retract: {position: [0, 0, 0.01]}\n", "retract.position"},
+                        Case{"retract: {spin_rate: 200}\n", "retract.spin_rate"},
+                        Case{"retract: {spin_rate: -1}\n", "retract.spin_rate"},
                         Case{"shutdown_ramp_time: 1\n", "shutdown_ramp_time"},
                         Case{"magnet: {spin_axis: [0, 0, 1]}\n", "magnet.moment_direction"},
                         Case{"workspace: {min: [0.2, 0, 0]}\n", "workspace.min"}}) {

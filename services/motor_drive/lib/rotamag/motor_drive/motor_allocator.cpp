@@ -209,7 +209,13 @@ double MotorAllocator::lawAngle() const {
 }
 
 double MotorAllocator::spinTarget(double dt) const {
-  if (retracting_) return 0.0;
+  if (retracting_) {
+    // Safe state: spin far above the device's step-out on the way (ch.4 eq 22: the device's moment stands nearly
+    // still, the force averaged over a revolution vanishes; a stopped magnet pulls hardest), brake at the retract
+    // point. The spin keeps its sense: slewing up does not pass through zero, where the magnet would stand still.
+    if (servo_.position() == config_.retract_position) return 0.0;
+    return std::copysign(config_.retract_spin_rate, omega_);
+  }
   if (law_ != SpeedLaw::kLateralForce) return target_omega_;
   // ch.5 eq 3 about the signed axis: theta' = K_hat (1 + 3 cos^2 theta)^(3/2); even in theta, so the sign of
   // Omega only sets the direction. The rate over the coming step is eq 3 at the step's midpoint (explicit

@@ -69,8 +69,9 @@ double worstCaseRetractTime(const MotorDriveConfig& c) {
   }
   const double v = c.max_speed, a = c.max_acceleration;
   const double pose = v / a + trapezoidTime(far + v * v / (2 * a), v, a);
-  const double spin = c.max_spin_rate / c.max_spin_acceleration;
-  return std::max(pose, spin);
+  const double brake_on_the_way = c.max_spin_rate / c.max_spin_acceleration;
+  const double brake_at_the_point = c.retract_spin_rate / c.max_spin_acceleration;
+  return std::max(pose, brake_on_the_way) + brake_at_the_point;
 }
 
 void validate(const MotorDriveConfig& c, const std::string& src) {
@@ -140,6 +141,9 @@ void validate(const MotorDriveConfig& c, const std::string& src) {
           "canopen.profile_acceleration",
           "must be >= limits.max_spin_acceleration in pv (the drive's ramp would lag the command into a following error)");
   }
+  check(std::isfinite(c.retract_spin_rate) && c.retract_spin_rate >= 0 && c.retract_spin_rate <= c.max_spin_rate, src,
+        "retract.spin_rate", "must be in [0, limits.max_spin_rate = " + num(c.max_spin_rate) + "] rad/s (got " +
+            num(c.retract_spin_rate) + ")");
   positive(c.shutdown_ramp_time, "shutdown_ramp_time");
   const double worst = worstCaseRetractTime(c);
   check(c.shutdown_ramp_time >= worst, src, "shutdown_ramp_time",
@@ -192,10 +196,13 @@ MotorDriveConfig loadMotorDriveConfig(const std::string& path) {
   }
   if (r.has(root, "retract")) {
     const YAML::Node n = root["retract"];
-    r.onlyKeys(n, "retract", {"position", "rotation_axis"});
+    r.onlyKeys(n, "retract", {"position", "rotation_axis", "spin_rate"});
     c.retract_position = r.vec3(n, "retract", "position", c.retract_position);
     c.initial_rotation_axis = r.vec3(n, "retract", "rotation_axis", c.initial_rotation_axis);
   }
+  // Unset: as fast as the motor may spin (the farther above step-out, the smaller the mean force, ch.4 eq 22).
+  c.retract_spin_rate = r.has(root, "retract") ? r.number(root["retract"], "retract", "spin_rate", c.max_spin_rate)
+                                               : c.max_spin_rate;
   if (r.has(root, "stream")) {
     const YAML::Node n = root["stream"];
     r.onlyKeys(n, "stream", {"horizon", "period"});

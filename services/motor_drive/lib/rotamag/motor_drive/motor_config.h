@@ -37,8 +37,14 @@ struct MotorDriveConfig {
   Vec3 device_workspace_max{0.10, 0.10, 0.0};
   double min_clearance = 0.04;          // [m] magnet centre to the device workspace box
 
-  // Safe state (a stopped magnet pulls hardest, ch.4 sec. on force safety): spin to zero and go here.
+  // Safe state (a stopped magnet pulls hardest, ch.4 before eq 22): go here, spinning at retract_spin_rate on
+  // the way, and stop the spin only here. Spinning far above the device's step-out, the device's moment stands
+  // nearly still and the force averaged over a revolution vanishes (ch.4 eq 22; ch.6: "spinning an actuator magnet
+  // well above the step-out frequency ... the time-averaged applied magnetic force drops to zero"), so the magnet
+  // never backs away from the device as a stopped, attracting magnet. 0 = brake at once (the magnet stops where it
+  // is and rises still).
   Vec3 retract_position{0.0, 0.0, 0.28};
+  double retract_spin_rate = 2 * kPi * 20;  // [rad/s] |Omega| while retracting; <= max_spin_rate
   Vec3 initial_rotation_axis = Vec3::UnitX();  // world spin axis at start (the holder's pose at the retract point)
 
   // Streamed output (docs/drive.md "Streamed output"), with a port that plays schedules (the sim port): every
@@ -62,7 +68,8 @@ struct MotorDriveConfig {
 };
 
 // Worst-case time [s] from anywhere in the workspace at full speed to retracted and stopped (trapezoid profile;
-// spin braking runs at the same time).
+// then the spin brakes from retract_spin_rate at the retract point; with retract_spin_rate 0 the spin brakes
+// from max_spin_rate on the way).
 double worstCaseRetractTime(const MotorDriveConfig& c);
 
 // Distance [m] from p to the device workspace box (0 inside).
