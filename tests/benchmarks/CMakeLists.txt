@@ -23,3 +23,13 @@ if(TARGET bench_e2e_latency)
     set_target_properties(bench_e2e_latency PROPERTIES EXCLUDE_FROM_ALL TRUE)
   endif()
 endif()
+
+# The soak runs the same stack for an hour (tests/integration/support/soak.h, docs/reliability.md "Soak").
+if(TARGET bench_soak)
+  if(TARGET rotamag_test_support AND TARGET rotamag-localization)
+    target_link_libraries(bench_soak PRIVATE rotamag_test_support)
+    add_dependencies(bench_soak rotamag-plant-sim rotamag-coil-drive rotamag-field-planner rotamag-localization)
+  else()
+    set_target_properties(bench_soak PROPERTIES EXCLUDE_FROM_ALL TRUE)
+  endif()
+endif()

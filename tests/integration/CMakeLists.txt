@@ -1,6 +1,6 @@
 # Multi-process integration tests: real service executables on a per-test DDS domain.
 add_library(rotamag_test_support STATIC support/service_process.cpp support/bench_stack.cpp support/magnet_stack.cpp
-            support/lab_network.cpp support/packet_capture.cpp)
+            support/lab_network.cpp support/packet_capture.cpp support/soak.cpp)
 target_include_directories(rotamag_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rotamag_test_support PUBLIC rotamag_dds rotamag_cli_lib rotamag_planner yaml-cpp)
 target_compile_definitions(rotamag_test_support PUBLIC
@@ -205,6 +205,18 @@ if(TARGET rotamag-localization)
   add_dependencies(integration_storm rotamag-plant-sim rotamag-coil-drive rotamag-field-planner rotamag-localization)
   rotamag_integration_test(integration_storm Storm.HoverHoldsAndEveryRejectionIsCounted)
   set_tests_properties(integration_storm.Storm.HoverHoldsAndEveryRejectionIsCounted PROPERTIES RESOURCE_LOCK stack)
+endif()
+
+# Soak (issue 12, docs/reliability.md "Soak"): the paced closed-loop hover for ROTAMAG_SOAK_SECONDS (default 300),
+# each service's RSS, fds, threads and mapped shm flat, no missed deadline, no setpoint missing (the hour is
+# tests/benchmarks/bench_soak). Paced: it takes turns with the other stacks.
+if(TARGET rotamag-localization)
+  add_executable(integration_soak soak_test.cpp)
+  target_link_libraries(integration_soak PRIVATE rotamag_test_support GTest::gtest_main)
+  add_dependencies(integration_soak rotamag-plant-sim rotamag-coil-drive rotamag-field-planner rotamag-localization)
+  rotamag_integration_test(integration_soak Soak.ResourcesFlatNoMissedDeadlinesNoDroppedSetpoints)
+  set_tests_properties(integration_soak.Soak.ResourcesFlatNoMissedDeadlinesNoDroppedSetpoints PROPERTIES
+                       RESOURCE_LOCK stack TIMEOUT 600)
 endif()
 
 # DDS-Security (issue 11, docs/security.md): intruders judged at the plant and the drive, roles, the closed loop under

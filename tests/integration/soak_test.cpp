@@ -1,0 +1,61 @@
+// Issue 12's soak, the suite's 5 minutes of it (the hour is tests/benchmarks/bench_soak.cpp, the same code:
+// support/soak.{h,cpp}). A paced closed-loop hover (plant with cameras, localization, planner, coil drive; wall
+// clock, as on a rig); every 10 s each service process is sampled by its PID. After a 60 s warm-up:
+//   - VmRSS and the mapped /dev/shm size of every service grow < 1 % (the last third's mean over the first third's);
+//   - open fds, threads and mapped /dev/shm files do not grow at all (the last third's max over the first third's);
+//   - no deadline_missed:* or liveliness_lost:* counter moves on any service's health, nor the drive's
+//     stream_expired / watchdog_trips / inbox_dropped / rejected_setpoints, nor the planner's rejections;
+//   - no setpoint missing by header.seq at a reader of the setpoint topic in this process;
+//   - every 10 s window of ground truth within 50 um of the goal (closed_loop_test.cpp's bound).
+// Duration: ROTAMAG_SOAK_SECONDS (default 300, warm-up included):
+//   ROTAMAG_SOAK_SECONDS=300 ROTAMAG_DOMAIN_ID=91 build/tests/integration/integration_soak | grep '^\[soak'
+// Results: docs/reliability.md "Soak".
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "support/bench_stack.h"
+#include "support/soak.h"
+
+using namespace rotamag;
+using namespace rotamag::testing;
+
+namespace {
+
+double soakSeconds() {
+  const char* v = std::getenv("ROTAMAG_SOAK_SECONDS");
+  if (v == nullptr || *v == '\0') return 300.0;
+  const double s = std::atof(v);
+  if (!(s >= 120 && s <= 7200)) throw std::invalid_argument("ROTAMAG_SOAK_SECONDS must be in [120, 7200] s");
+  return s;
+}
+
+}  // namespace
+
+TEST(Soak, ResourcesFlatNoMissedDeadlinesNoDroppedSetpoints) {
+  StackOptions so;
+  so.name = "soak";
+  so.sim_clock = false;  // paced, as on a rig
+  so.start_localization = true;
+  BenchStack s(so);
+  s.waitReady(30.0);
+
+  soak::Options o;
+  o.seconds = soakSeconds();
+  o.warmup = 60;
+  o.period = 10;
+  o.out_dir = s.scratch();
+  const soak::Report r = soak::run(s, o);
+  soak::printSummary(r, stdout);
+
+  ASSERT_FALSE(r.checks.empty());
+  for (const soak::Check& c : r.checks) EXPECT_TRUE(c.pass) << c.name << ": " << c.detail;
+  // The judged span really is what was asked for (every sample taken, none lost to a stalled loop).
+  ASSERT_FALSE(r.samples.empty());
+  EXPECT_GT(r.samples.back().t, o.seconds - 1.0);
+  EXPECT_GE(r.growth.size(), 4u * 7u) << "a service had fewer than 3 readable samples";
+  if (::testing::Test::HasFailure()) std::printf("%s\n", s.logs().c_str());
+}

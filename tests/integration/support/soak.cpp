@@ -1,0 +1,464 @@
+#include "soak.h"
+
+#include <dirent.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "rotamag/dds/node.h"
+
+namespace rotamag::testing::soak {
+
+namespace {
+
+bool readText(const std::string& path, std::string& out) {
+  std::ifstream in(path);
+  if (!in) return false;
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  out = ss.str();
+  return true;
+}
+
+// "Key:   123 kB" in /proc/PID/status.
+double statusField(const std::string& status, const std::string& key) {
+  const auto at = status.find("\n" + key + ":");
+  if (at == std::string::npos) return 0;
+  return std::atof(status.c_str() + at + key.size() + 2);
+}
+
+int countEntries(const std::string& dir) {
+  DIR* d = ::opendir(dir.c_str());
+  if (d == nullptr) return -1;
+  int n = 0;
+  while (dirent* e = ::readdir(d))
+    if (e->d_name[0] != '.') ++n;
+  ::closedir(d);
+  return n;
+}
+
+double cpuSeconds(const std::string& stat) {
+  const auto close = stat.rfind(')');  // the command name may hold spaces
+  if (close == std::string::npos) return 0;
+  std::istringstream fields(stat.substr(close + 2));
+  std::string f;
+  unsigned long long utime = 0, stime = 0;
+  for (int i = 3; i <= 15 && fields >> f; ++i) {
+    if (i == 14) utime = std::stoull(f);
+    if (i == 15) stime = std::stoull(f);
+  }
+  return static_cast<double>(utime + stime) / static_cast<double>(::sysconf(_SC_CLK_TCK));
+}
+
+bool startsWith(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
+
+// Counters that must not move after the warm-up, beyond every deadline_missed:* and liveliness_lost:*. Loop
+// overruns, frame drops and the like are reported, not judged: on two shared cores they are the machine's.
+const std::map<std::string, std::vector<std::string>>& mustStayCounters() {
+  static const std::map<std::string, std::vector<std::string>> m = {
+      {"coil-drive", {"stream_expired", "watchdog_trips", "inbox_dropped", "rejected_setpoints", "hard_clamps", "faults"}},
+      {"field-planner", {"rejected_commands", "rejected_poses", "localization_lost", "velocity_timeouts"}},
+      {"plant-sim", {"commands_rejected", "integrator_failures"}},
+      {"localization", {}},
+  };
+  return m;
+}
+
+// Least-squares slope of (t, v) [v per s].
+double slope(const std::vector<double>& t, const std::vector<double>& v) {
+  const size_t n = t.size();
+  if (n < 2) return 0;
+  double mt = 0, mv = 0;
+  for (size_t i = 0; i < n; ++i) mt += t[i], mv += v[i];
+  mt /= n;
+  mv /= n;
+  double stt = 0, stv = 0;
+  for (size_t i = 0; i < n; ++i) stt += (t[i] - mt) * (t[i] - mt), stv += (t[i] - mt) * (v[i] - mv);
+  return stt > 0 ? stv / stt : 0;
+}
+
+std::string fmt(const char* f, double a, double b = 0, double c = 0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, f, a, b, c);
+  return buf;
+}
+
+// What the readers of this process see, written on the middleware's threads.
+struct Watch {
+  std::mutex mutex;
+  std::map<std::string, std::map<std::string, uint64_t>> counters;  // newest health per service
+  std::map<std::string, size_t> counters_sent;
+  std::map<std::string, uint64_t> last_seq;  // per setpoint writer (GUID)
+  uint64_t setpoints = 0, gaps = 0, backwards = 0;
+};
+
+struct Csv {
+  std::ofstream samples, windows, counters;
+  void open(const std::string& dir) {
+    if (dir.empty()) return;
+    samples.open(dir + "/samples.csv");
+    windows.open(dir + "/windows.csv");
+    counters.open(dir + "/counters.csv");
+    if (!samples || !windows || !counters) throw std::runtime_error("soak: cannot write CSV files in " + dir);
+    samples << "t_s,service,pid,rss_kb,rss_anon_kb,rss_shmem_kb,fds,threads,shm_files,shm_kb,cpu_s\n";
+    windows << "t_s,hover_mean_um,hover_max_um,truth_samples,setpoints,seq_gaps,seq_backwards,setpoint_writers\n";
+    counters << "t_s,service,counter,value\n";
+  }
+  void write(const Sample& s) {
+    if (!samples.is_open()) return;
+    for (const auto& [name, u] : s.usage)
+      samples << s.t << ',' << name << ',' << s.pid.at(name) << ',' << u.rss_kb << ',' << u.rss_anon_kb << ','
+              << u.rss_shmem_kb << ',' << u.fds << ',' << u.threads << ',' << u.shm_files << ',' << u.shm_kb << ','
+              << u.cpu_s << '\n';
+    windows << s.t << ',' << s.hover_mean * 1e6 << ',' << s.hover_max * 1e6 << ',' << s.truth_samples << ','
+            << s.setpoints << ',' << s.seq_gaps << ',' << s.seq_backwards << ',' << s.setpoint_writers << '\n';
+    for (const auto& [svc, cs] : s.counters)
+      for (const auto& [c, v] : cs) counters << s.t << ',' << svc << ',' << c << ',' << v << '\n';
+    samples.flush();  // a long run interrupted keeps what it measured
+    windows.flush();
+    counters.flush();
+  }
+};
+
+}  // namespace
+
+ProcUsage readProcUsage(pid_t pid) {
+  ProcUsage u;
+  const std::string dir = "/proc/" + std::to_string(pid);
+  std::string status, maps, stat;
+  if (!readText(dir + "/status", status) || !readText(dir + "/maps", maps)) return u;
+  u.rss_kb = statusField(status, "VmRSS");
+  u.rss_anon_kb = statusField(status, "RssAnon");
+  u.rss_shmem_kb = statusField(status, "RssShmem");
+  u.threads = static_cast<int>(statusField(status, "Threads"));
+  u.fds = countEntries(dir + "/fd");
+  if (readText(dir + "/stat", stat)) u.cpu_s = cpuSeconds(stat);
+  // maps: "start-end perms offset dev inode   path"; the path starts at the first '/' after the inode.
+  std::vector<std::string> files;
+  std::istringstream lines(maps);
+  std::string line;
+  while (std::getline(lines, line)) {
+    const auto path_at = line.find(" /dev/shm/");
+    if (path_at == std::string::npos) continue;
+    const std::string path = line.substr(path_at + 1);  // with " (deleted)" if unlinked: counted apart
+    unsigned long long lo = 0, hi = 0;
+    if (std::sscanf(line.c_str(), "%llx-%llx", &lo, &hi) == 2 && hi > lo) u.shm_kb += (hi - lo) / 1024.0;
+    files.push_back(path);
+  }
+  std::sort(files.begin(), files.end());
+  u.shm_files = static_cast<int>(std::unique(files.begin(), files.end()) - files.begin());
+  u.ok = u.fds >= 0 && u.threads > 0;
+  return u;
+}
+
+const std::vector<Service>& services() {
+  static const std::vector<Service> v = {
+      {"plant", "plant-sim"}, {"drive", "coil-drive"}, {"planner", "field-planner"}, {"localization", "localization"}};
+  return v;
+}
+
+bool Report::passed() const {
+  if (checks.empty()) return false;
+  for (const Check& c : checks)
+    if (!c.pass) return false;
+  return true;
+}
+
+// The growth metric: after the warm-up, the judged samples split in thirds; a resource grows by
+//   (mean of the last third - mean of the first third) / mean of the first third.
+// Why thirds and means: single samples of VmRSS jitter (glibc's arenas grow and trim, the middleware's history
+// pools fill on first use of a slot), so first-vs-last sample would judge two moments of that jitter; a third's mean
+// averages over many of them, while a leak of constant rate r over a judged span D still shows as r * 2D/3 between
+// the two means. The middle third is a buffer between the two. Integer resources (fds, threads, shm files) are
+// judged on the max of each third: a leaked descriptor never closes, so the last third's max exceeds the first's,
+// and a count that only returns to its level is not growth. The least-squares slope over every judged sample is
+// printed beside it as the evidence of a trend.
+std::vector<Growth> growthOf(const std::vector<Sample>& samples, double warmup) {
+  std::vector<const Sample*> judged;
+  for (const Sample& s : samples)
+    if (s.t > warmup + 1e-9) judged.push_back(&s);
+  std::vector<Growth> out;
+  if (judged.size() < 3) return out;
+  struct Resource {
+    const char* name;
+    bool count;
+    double (*get)(const ProcUsage&);
+  };
+  static const Resource resources[] = {
+      {"rss_kb", false, [](const ProcUsage& u) { return u.rss_kb; }},
+      {"rss_anon_kb", false, [](const ProcUsage& u) { return u.rss_anon_kb; }},
+      {"rss_shmem_kb", false, [](const ProcUsage& u) { return u.rss_shmem_kb; }},
+      {"shm_kb", false, [](const ProcUsage& u) { return u.shm_kb; }},
+      {"fds", true, [](const ProcUsage& u) { return static_cast<double>(u.fds); }},
+      {"threads", true, [](const ProcUsage& u) { return static_cast<double>(u.threads); }},
+      {"shm_files", true, [](const ProcUsage& u) { return static_cast<double>(u.shm_files); }},
+  };
+  for (const Service& svc : services()) {
+    if (judged.front()->usage.count(svc.stack_name) == 0) continue;
+    for (const Resource& r : resources) {
+      Growth g;
+      g.service = svc.stack_name;
+      g.resource = r.name;
+      g.count = r.count;
+      std::vector<double> t, v;
+      for (const Sample* s : judged) {
+        auto it = s->usage.find(svc.stack_name);
+        if (it == s->usage.end() || !it->second.ok) continue;
+        t.push_back(s->t);
+        v.push_back(r.get(it->second));
+      }
+      if (v.size() < 3) continue;
+      const size_t k = std::max<size_t>(1, v.size() / 3);
+      double fs = 0, ls = 0;
+      g.first_max = g.last_max = -1e300;
+      for (size_t i = 0; i < k; ++i) {
+        fs += v[i];
+        ls += v[v.size() - k + i];
+        g.first_max = std::max(g.first_max, v[i]);
+        g.last_max = std::max(g.last_max, v[v.size() - k + i]);
+      }
+      g.first_mean = fs / k;
+      g.last_mean = ls / k;
+      g.pct = g.first_mean > 0 ? (g.last_mean - g.first_mean) / g.first_mean * 100.0 : 0.0;
+      g.slope_per_h = slope(t, v) * 3600.0;
+      out.push_back(g);
+    }
+  }
+  return out;
+}
+
+std::vector<Check> judge(const Report& r, const Limits& limits, BenchStack& s) {
+  std::vector<Check> checks;
+  const double warmup = r.options.warmup;
+  size_t judged = 0;
+  for (const Sample& x : r.samples) judged += x.t > warmup + 1e-9 ? 1 : 0;
+  checks.push_back({"judged samples >= 3", judged >= 3,
+                    std::to_string(judged) + " samples after the " + fmt("%.0f s warm-up", warmup)});
+
+  for (const Service& svc : services()) {
+    ServiceProcess* p = s.service(svc.stack_name);
+    if (p == nullptr) continue;
+    checks.push_back({svc.stack_name + " alive", p->running(), "pid " + std::to_string(p->pid())});
+  }
+
+  // Resources: RSS and mapped shm in percent; the counts in absolute terms.
+  for (const Growth& g : r.growth) {
+    if (g.resource == "rss_anon_kb" || g.resource == "rss_shmem_kb") continue;  // parts of rss_kb, shown only
+    Check c;
+    c.name = g.service + " " + g.resource;
+    if (g.count) {
+      const double more = g.last_max - g.first_max;
+      c.pass = more <= limits.count_slack;
+      c.detail = fmt("max %.0f -> %.0f", g.first_max, g.last_max) + " (slack " + std::to_string(limits.count_slack) + ")";
+    } else {
+      c.pass = g.first_mean > 0 ? g.pct < limits.growth_pct : g.last_mean <= 0;
+      c.detail = fmt("mean %.0f -> %.0f kB", g.first_mean, g.last_mean) + fmt(" (%+.2f %%, bound %.1f %%)", g.pct, limits.growth_pct);
+    }
+    checks.push_back(c);
+  }
+
+  // Health counters after the warm-up.
+  for (const Service& svc : services()) {
+    if (s.service(svc.stack_name) == nullptr) continue;
+    const auto it = r.counter_delta.find(svc.health_name);
+    const bool seen = it != r.counter_delta.end() && !r.samples.empty() && r.samples.back().counters.count(svc.health_name);
+    checks.push_back({svc.health_name + " health seen", seen, seen ? "" : "no health sample received"});
+    if (!seen) continue;
+    std::string timing, named;
+    for (const auto& [c, d] : it->second)
+      if ((startsWith(c, "deadline_missed:") || startsWith(c, "liveliness_lost:")) && d > 0)
+        timing += " " + c + " +" + std::to_string(d);
+    checks.push_back({svc.health_name + " no deadline missed / liveliness lost", timing.empty(),
+                      timing.empty() ? "none after the warm-up" : timing});
+    for (const std::string& c : mustStayCounters().at(svc.health_name)) {
+      const auto d = it->second.find(c);
+      if (d != it->second.end() && d->second > 0) named += " " + c + " +" + std::to_string(d->second);
+    }
+    if (!mustStayCounters().at(svc.health_name).empty())
+      checks.push_back({svc.health_name + " stream/watchdog/rejection counters", named.empty(),
+                        named.empty() ? "none after the warm-up" : named});
+    const size_t sent = r.samples.back().counters_sent.at(svc.health_name);
+    checks.push_back({svc.health_name + " every counter visible", sent < 32,
+                      std::to_string(sent) + " counters on health (health.idl holds 32: at 32 some are unseen)"});
+  }
+
+  // Setpoints: header.seq per writer at this process's reader.
+  const Sample* base = nullptr;
+  for (const Sample& x : r.samples)
+    if (x.t <= warmup + 1e-9) base = &x;
+  if (!r.samples.empty()) {
+    const Sample& end = r.samples.back();
+    const uint64_t gaps = end.seq_gaps - (base ? base->seq_gaps : 0);
+    const uint64_t back = end.seq_backwards - (base ? base->seq_backwards : 0);
+    const uint64_t got = end.setpoints - (base ? base->setpoints : 0);
+    const double span = end.t - (base ? base->t : 0);
+    checks.push_back({"setpoints: no seq gap", gaps <= limits.max_seq_gaps && back == 0,
+                      std::to_string(gaps) + " missing, " + std::to_string(back) + " out of order of " +
+                          std::to_string(got + gaps) + " (bound " + std::to_string(limits.max_seq_gaps) + ")"});
+    checks.push_back({"setpoints flowing", span > 0 && got >= 10 * span,
+                      fmt("%.1f per s received after the warm-up", span > 0 ? got / span : 0.0)});
+  }
+
+  // Hover: every judged window within the bound of the goal.
+  double worst = 0;
+  size_t thin = 0;
+  for (const Sample& x : r.samples) {
+    if (x.t <= warmup + 1e-9) continue;
+    worst = std::max(worst, x.hover_max);
+    thin += x.truth_samples < 100 ? 1 : 0;  // the plant's ground truth is 200 Hz
+  }
+  checks.push_back({"hover within bound", worst < limits.hover_bound && thin == 0,
+                    fmt("max |p - goal| %.1f um (bound %.0f um)", worst * 1e6, limits.hover_bound * 1e6) +
+                        (thin ? ", " + std::to_string(thin) + " windows with < 100 ground-truth samples" : "")});
+  return checks;
+}
+
+Report run(BenchStack& s, const Options& o, const Limits& limits, const std::atomic<bool>* stop) {
+  if (!(o.period > 0) || !(o.seconds > 0) || o.warmup < 0) throw std::invalid_argument("soak: bad options");
+  Report r;
+  r.options = o;
+  Csv csv;
+  csv.open(o.out_dir);
+
+  Watch watch;
+  auto health = s.node().makeReader<msg::HealthPubSubType>(
+      dds::topic::kHealth, "state", [&watch](const msg::Health& h, const auto&) {
+        std::lock_guard<std::mutex> lock(watch.mutex);
+        auto& m = watch.counters[h.service().to_string()];
+        m.clear();
+        for (const auto& c : h.counters()) m[c.name().to_string()] = c.value();
+        watch.counters_sent[h.service().to_string()] = h.counters().size();
+      });
+  // The setpoints as the drive hears them: the same role (reliable, keep-last 4, exclusive ownership), one more
+  // reader of the planner's writer. A gap in a writer's header.seq is a setpoint this reader never got.
+  auto setpoints = s.node().makeReader<msg::RotatingFieldSetpointPubSubType>(
+      dds::topic::kFieldSetpoint, "setpoint",
+      [&watch](const msg::RotatingFieldSetpoint& sp, const eprosima::fastdds::dds::SampleInfo& info) {
+        std::ostringstream guid;
+        guid << info.sample_identity.writer_guid();
+        const uint64_t seq = sp.header().seq();
+        std::lock_guard<std::mutex> lock(watch.mutex);
+        ++watch.setpoints;
+        auto [it, first] = watch.last_seq.emplace(guid.str(), seq);
+        if (first) return;
+        if (seq > it->second + 1) watch.gaps += seq - it->second - 1;
+        if (seq <= it->second) ++watch.backwards;
+        else it->second = seq;
+      });
+  if (!setpoints->waitForMatch(std::chrono::seconds(20)))
+    throw std::runtime_error("soak: the planner's setpoints never matched this process's reader\n" + s.logs());
+
+  r.goal = holdWhereItIs(s, 3);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  while (elapsed() < o.seconds - 1e-3) {
+    if (stop && stop->load()) {
+      r.interrupted = true;
+      break;
+    }
+    const double window = std::min(o.period, o.seconds - elapsed());
+    const auto truth = s.record(window);
+    Sample x;
+    x.t = elapsed();
+    for (const Service& svc : services()) {
+      ServiceProcess* p = s.service(svc.stack_name);
+      if (p == nullptr) continue;
+      x.pid[svc.stack_name] = p->pid();
+      x.usage[svc.stack_name] = readProcUsage(p->pid());
+    }
+    double sum = 0;
+    for (const auto& p : truth) {
+      const double e = (p.p - r.goal).norm();
+      sum += e;
+      x.hover_max = std::max(x.hover_max, e);
+    }
+    x.truth_samples = truth.size();
+    x.hover_mean = truth.empty() ? 0 : sum / truth.size();
+    {
+      std::lock_guard<std::mutex> lock(watch.mutex);
+      x.counters = watch.counters;
+      x.counters_sent = watch.counters_sent;
+      x.setpoints = watch.setpoints;
+      x.seq_gaps = watch.gaps;
+      x.seq_backwards = watch.backwards;
+      x.setpoint_writers = watch.last_seq.size();
+    }
+    csv.write(x);
+    if (o.log) {
+      std::fprintf(o.log, "[soak] t %7.1f s%s hover mean %5.1f max %5.1f um, setpoints %llu (gaps %llu)", x.t,
+                   x.t <= o.warmup ? " (warm-up)" : "", x.hover_mean * 1e6, x.hover_max * 1e6,
+                   static_cast<unsigned long long>(x.setpoints), static_cast<unsigned long long>(x.seq_gaps));
+      for (const auto& [name, u] : x.usage)
+        std::fprintf(o.log, " | %s rss %.0f kB fd %d thr %d shm %d/%.0f kB", name.c_str(), u.rss_kb, u.fds, u.threads,
+                     u.shm_files, u.shm_kb);
+      std::fprintf(o.log, "\n");
+      std::fflush(o.log);
+    }
+    r.samples.push_back(std::move(x));
+  }
+
+  // Counters after the warm-up: the newest health against the one last seen before the warm-up ended.
+  const Sample* base = nullptr;
+  for (const Sample& x : r.samples)
+    if (x.t <= o.warmup + 1e-9) base = &x;
+  if (!r.samples.empty()) {
+    for (const auto& [svc, cs] : r.samples.back().counters) {
+      auto& d = r.counter_delta[svc];
+      for (const auto& [c, v] : cs) {
+        uint64_t before = 0;
+        if (base) {
+          const auto b = base->counters.find(svc);
+          if (b != base->counters.end()) {
+            const auto bc = b->second.find(c);
+            if (bc != b->second.end()) before = bc->second;
+          }
+        }
+        d[c] = v - before;
+      }
+    }
+  }
+  r.growth = growthOf(r.samples, o.warmup);
+  r.checks = judge(r, limits, s);
+  return r;
+}
+
+void printSummary(const Report& r, FILE* out) {
+  const double span = r.samples.empty() ? 0 : r.samples.back().t;
+  std::fprintf(out, "\n[soak] summary: %.0f s of closed-loop hover (%s), warm-up %.0f s, a sample every %.0f s, %zu samples\n",
+               span, r.interrupted ? "interrupted" : "complete", r.options.warmup, r.options.period, r.samples.size());
+  std::fprintf(out, "[soak] %-13s %-13s %12s %12s %8s %12s %12s %12s\n", "service", "resource", "first 1/3",
+               "last 1/3", "growth", "first max", "last max", "slope /h");
+  for (const Growth& g : r.growth)
+    std::fprintf(out, "[soak] %-13s %-13s %12.1f %12.1f %7.2f%% %12.0f %12.0f %12.1f\n", g.service.c_str(),
+                 g.resource.c_str(), g.first_mean, g.last_mean, g.pct, g.first_max, g.last_max, g.slope_per_h);
+  std::fprintf(out, "[soak] health counters that moved after the warm-up:\n");
+  for (const auto& [svc, cs] : r.counter_delta) {
+    std::string line;
+    for (const auto& [c, d] : cs)
+      if (d > 0) line += " " + c + " +" + std::to_string(d);
+    std::fprintf(out, "[soak]   %-14s%s\n", svc.c_str(), line.empty() ? " (none)" : line.c_str());
+  }
+  double worst = 0, mean = 0;
+  size_t n = 0;
+  for (const Sample& x : r.samples) {
+    if (x.t <= r.options.warmup + 1e-9) continue;
+    worst = std::max(worst, x.hover_max);
+    mean += x.hover_mean;
+    ++n;
+  }
+  std::fprintf(out, "[soak] hover after the warm-up: mean |p - goal| %.1f um over the windows, max %.1f um\n",
+               n ? mean / n * 1e6 : 0.0, worst * 1e6);
+  for (const Check& c : r.checks)
+    std::fprintf(out, "[soak] %-4s %-48s %s\n", c.pass ? "ok" : "FAIL", c.name.c_str(), c.detail.c_str());
+  std::fprintf(out, "[soak] %s\n", r.passed() ? "PASSED" : "FAILED");
+  std::fflush(out);
+}
+
+}  // namespace rotamag::testing::soak
