@@ -1,6 +1,8 @@
 #include "soak.h"
 
 #include <dirent.h>
+#include <pthread.h>
+#include <sched.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -97,6 +99,9 @@ struct Watch {
   std::map<std::string, size_t> counters_sent;
   std::map<std::string, uint64_t> last_seq;  // per setpoint writer (GUID)
   uint64_t setpoints = 0, gaps = 0, backwards = 0;
+  std::vector<CounterEvent> events;  // judged counters that moved, every one since this reader's first health
+  std::chrono::steady_clock::time_point last_arrival{};
+  double max_arrival_gap = 0;  // [s] since the last sample was taken
 };
 
 struct Csv {
@@ -108,7 +113,8 @@ struct Csv {
     counters.open(dir + "/counters.csv");
     if (!samples || !windows || !counters) throw std::runtime_error("soak: cannot write CSV files in " + dir);
     samples << "t_s,service,pid,rss_kb,rss_anon_kb,rss_shmem_kb,fds,threads,shm_files,shm_kb,cpu_s\n";
-    windows << "t_s,hover_mean_um,hover_max_um,truth_samples,setpoints,seq_gaps,seq_backwards,setpoint_writers\n";
+    windows << "t_s,hover_mean_um,hover_max_um,truth_samples,truth_max_gap_ms,setpoint_max_gap_ms,machine_stall_ms,poses,pose_err_mean_um,pose_err_max_um,setpoints,seq_gaps,"
+               "seq_backwards,setpoint_writers\n";
     counters << "t_s,service,counter,value\n";
   }
   void write(const Sample& s) {
@@ -118,7 +124,8 @@ struct Csv {
               << u.rss_shmem_kb << ',' << u.fds << ',' << u.threads << ',' << u.shm_files << ',' << u.shm_kb << ','
               << u.cpu_s << '\n';
     windows << s.t << ',' << s.hover_mean * 1e6 << ',' << s.hover_max * 1e6 << ',' << s.truth_samples << ','
-            << s.setpoints << ',' << s.seq_gaps << ',' << s.seq_backwards << ',' << s.setpoint_writers << '\n';
+            << s.truth_max_gap * 1e3 << ',' << s.setpoint_max_gap * 1e3 << ',' << s.machine_stall * 1e3 << ',' << s.poses << ','
+            << s.pose_err_mean * 1e6 << ',' << s.pose_err_max * 1e6 << ',' << s.setpoints << ',' << s.seq_gaps << ',' << s.seq_backwards << ',' << s.setpoint_writers << '\n';
     for (const auto& [svc, cs] : s.counters)
       for (const auto& [c, v] : cs) counters << s.t << ',' << svc << ',' << c << ',' << v << '\n';
     samples.flush();  // a long run interrupted keeps what it measured
@@ -127,7 +134,68 @@ struct Csv {
   }
 };
 
+double steadyNow() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+bool judgedCounter(const std::string& service, const std::string& c) {
+  if (startsWith(c, "deadline_missed:") || startsWith(c, "liveliness_lost:")) return true;
+  const auto it = mustStayCounters().find(service);
+  return it != mustStayCounters().end() && std::find(it->second.begin(), it->second.end(), c) != it->second.end();
+}
+
 }  // namespace
+
+struct StallWatch::Impl {
+  std::atomic<bool> stop{false};
+  std::atomic<bool> all_fifo{true};
+  mutable std::mutex mutex;
+  std::vector<Stall> stalls;
+};
+
+StallWatch::StallWatch(double threshold_s) : impl_(new Impl) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  std::vector<int> cpus;
+  if (::sched_getaffinity(0, sizeof set, &set) == 0)
+    for (int c = 0; c < CPU_SETSIZE; ++c)
+      if (CPU_ISSET(c, &set)) cpus.push_back(c);
+  if (cpus.empty()) cpus.push_back(-1);
+  for (int cpu : cpus) {
+    threads_.emplace_back([this, cpu, threshold_s] {
+      if (cpu >= 0) {
+        cpu_set_t one;
+        CPU_ZERO(&one);
+        CPU_SET(cpu, &one);
+        ::pthread_setaffinity_np(::pthread_self(), sizeof one, &one);
+      }
+      sched_param sp{};
+      sp.sched_priority = 90;  // above the drive's 80 and the planner's 60 (--realtime)
+      if (::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &sp) != 0) impl_->all_fifo = false;
+      double last = steadyNow();
+      while (!impl_->stop.load()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        const double now = steadyNow();
+        if (now - last > threshold_s) {
+          std::lock_guard<std::mutex> lock(impl_->mutex);
+          impl_->stalls.push_back({last, now, cpu});
+        }
+        last = now;
+      }
+    });
+  }
+}
+
+StallWatch::~StallWatch() {
+  impl_->stop = true;
+  for (auto& t : threads_) t.join();
+  delete impl_;
+}
+
+std::vector<Stall> StallWatch::stalls() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->stalls;
+}
 
 ProcUsage readProcUsage(pid_t pid) {
   ProcUsage u;
@@ -271,19 +339,23 @@ std::vector<Check> judge(const Report& r, const Limits& limits, BenchStack& s) {
     const bool seen = it != r.counter_delta.end() && !r.samples.empty() && r.samples.back().counters.count(svc.health_name);
     checks.push_back({svc.health_name + " health seen", seen, seen ? "" : "no health sample received"});
     if (!seen) continue;
-    std::string timing, named;
-    for (const auto& [c, d] : it->second)
-      if ((startsWith(c, "deadline_missed:") || startsWith(c, "liveliness_lost:")) && d > 0)
-        timing += " " + c + " +" + std::to_string(d);
-    checks.push_back({svc.health_name + " no deadline missed / liveliness lost", timing.empty(),
-                      timing.empty() ? "none after the warm-up" : timing});
-    for (const std::string& c : mustStayCounters().at(svc.health_name)) {
-      const auto d = it->second.find(c);
-      if (d != it->second.end() && d->second > 0) named += " " + c + " +" + std::to_string(d->second);
+    // Every judged counter that moved: a failure unless a machine stall explains it (then reported). The events come
+    // from successive health samples, so a sample this process missed merges two movements, it hides none.
+    std::string timing, named, excused;
+    for (const CounterEvent& e : r.events) {
+      if (e.service != svc.health_name) continue;
+      const std::string what = " " + e.counter + " +" + std::to_string(e.delta) + fmt(" at %.0f s", e.t);
+      if (e.excused) excused += what;
+      else if (startsWith(e.counter, "deadline_missed:") || startsWith(e.counter, "liveliness_lost:")) timing += what;
+      else named += what;
     }
+    auto detail = [&](const std::string& failed) {
+      std::string d = failed.empty() ? "none after the warm-up" : failed;
+      return failed.empty() && !excused.empty() ? d + " but the machine's (after a stall):" + excused : d;
+    };
+    checks.push_back({svc.health_name + " no deadline missed / liveliness lost", timing.empty(), detail(timing)});
     if (!mustStayCounters().at(svc.health_name).empty())
-      checks.push_back({svc.health_name + " stream/watchdog/rejection counters", named.empty(),
-                        named.empty() ? "none after the warm-up" : named});
+      checks.push_back({svc.health_name + " stream/watchdog/rejection counters", named.empty(), detail(named)});
     const size_t sent = r.samples.back().counters_sent.at(svc.health_name);
     checks.push_back({svc.health_name + " every counter visible", sent < 32,
                       std::to_string(sent) + " counters on health (health.idl holds 32: at 32 some are unseen)"});
@@ -306,16 +378,25 @@ std::vector<Check> judge(const Report& r, const Limits& limits, BenchStack& s) {
                       fmt("%.1f per s received after the warm-up", span > 0 ? got / span : 0.0)});
   }
 
-  // Hover: every judged window within the bound of the goal.
-  double worst = 0;
-  size_t thin = 0;
+  // Hover: every judged window within the bound of the goal, but for windows with a machine stall (the field ramps
+  // down when the drive's watchdog trips on a silent planner): those are reported.
+  double worst = 0, worst_stalled = 0;
+  size_t thin = 0, clean = 0, stalled = 0;
   for (const Sample& x : r.samples) {
     if (x.t <= warmup + 1e-9) continue;
+    thin += x.truth_samples < 100 ? 1 : 0;  // the plant's ground truth is 220 Hz
+    if (x.machine_stall > 0) {
+      ++stalled;
+      worst_stalled = std::max(worst_stalled, x.hover_max);
+      continue;
+    }
+    ++clean;
     worst = std::max(worst, x.hover_max);
-    thin += x.truth_samples < 100 ? 1 : 0;  // the plant's ground truth is 200 Hz
   }
-  checks.push_back({"hover within bound", worst < limits.hover_bound && thin == 0,
-                    fmt("max |p - goal| %.1f um (bound %.0f um)", worst * 1e6, limits.hover_bound * 1e6) +
+  checks.push_back({"hover within bound", worst < limits.hover_bound && thin == 0 && clean >= 3,
+                    fmt("max |p - goal| %.1f um (bound %.0f um)", worst * 1e6, limits.hover_bound * 1e6) + " in " +
+                        std::to_string(clean) + " windows without a machine stall" +
+                        (stalled ? fmt("; %.1f um max in the %.0f with one", worst_stalled * 1e6, stalled) : "") +
                         (thin ? ", " + std::to_string(thin) + " windows with < 100 ground-truth samples" : "")});
   return checks;
 }
@@ -330,11 +411,19 @@ Report run(BenchStack& s, const Options& o, const Limits& limits, const std::ato
   Watch watch;
   auto health = s.node().makeReader<msg::HealthPubSubType>(
       dds::topic::kHealth, "state", [&watch](const msg::Health& h, const auto&) {
+        const double now = steadyNow();
+        const std::string svc = h.service().to_string();
         std::lock_guard<std::mutex> lock(watch.mutex);
-        auto& m = watch.counters[h.service().to_string()];
-        m.clear();
-        for (const auto& c : h.counters()) m[c.name().to_string()] = c.value();
-        watch.counters_sent[h.service().to_string()] = h.counters().size();
+        const bool known = watch.counters.count(svc) > 0;
+        auto& m = watch.counters[svc];
+        for (const auto& c : h.counters()) {
+          const std::string name = c.name().to_string();
+          const uint64_t before = m.count(name) ? m[name] : 0;
+          if (known && c.value() > before && judgedCounter(svc, name))
+            watch.events.push_back({now, svc, name, c.value() - before, false});
+          m[name] = c.value();
+        }
+        watch.counters_sent[svc] = h.counters().size();
       });
   // The setpoints as the drive hears them: the same role (reliable, keep-last 4, exclusive ownership), one more
   // reader of the planner's writer. A gap in a writer's header.seq is a setpoint this reader never got.
@@ -344,7 +433,12 @@ Report run(BenchStack& s, const Options& o, const Limits& limits, const std::ato
         std::ostringstream guid;
         guid << info.sample_identity.writer_guid();
         const uint64_t seq = sp.header().seq();
+        const auto now = std::chrono::steady_clock::now();
         std::lock_guard<std::mutex> lock(watch.mutex);
+        if (watch.setpoints > 0)
+          watch.max_arrival_gap =
+              std::max(watch.max_arrival_gap, std::chrono::duration<double>(now - watch.last_arrival).count());
+        watch.last_arrival = now;
         ++watch.setpoints;
         auto [it, first] = watch.last_seq.emplace(guid.str(), seq);
         if (first) return;
@@ -355,8 +449,13 @@ Report run(BenchStack& s, const Options& o, const Limits& limits, const std::ato
   if (!setpoints->waitForMatch(std::chrono::seconds(20)))
     throw std::runtime_error("soak: the planner's setpoints never matched this process's reader\n" + s.logs());
 
+  StallWatch stall_watch(0.040);  // the setpoints' deadline, the shortest in the stack (topic_timing.cpp)
+  r.stall_watch_realtime = stall_watch.realtime();
+  r.attribution_window = limits.attribution_window;
   r.goal = holdWhereItIs(s, 3);
   const auto t0 = std::chrono::steady_clock::now();
+  const double t0_steady = steadyNow();
+  double window_start = t0_steady;
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   while (elapsed() < o.seconds - 1e-3) {
     if (stop && stop->load()) {
@@ -364,9 +463,13 @@ Report run(BenchStack& s, const Options& o, const Limits& limits, const std::ato
       break;
     }
     const double window = std::min(o.period, o.seconds - elapsed());
-    const auto truth = s.record(window);
+    const auto [truth, poses] = s.recordWithPoses(window);
     Sample x;
     x.t = elapsed();
+    const double window_end = steadyNow();
+    for (const Stall& st : stall_watch.stalls())
+      if (st.end > window_start && st.end <= window_end) x.machine_stall = std::max(x.machine_stall, st.end - st.start);
+    window_start = window_end;
     for (const Service& svc : services()) {
       ServiceProcess* p = s.service(svc.stack_name);
       if (p == nullptr) continue;
@@ -380,6 +483,24 @@ Report run(BenchStack& s, const Options& o, const Limits& limits, const std::ato
       x.hover_max = std::max(x.hover_max, e);
     }
     x.truth_samples = truth.size();
+    // The localization against ground truth: each pose against the truth sample nearest its frame stamp (both
+    // CLOCK_REALTIME on this host; 220 Hz truth, so within 2.3 ms of the frame).
+    x.poses = poses.size();
+    double pose_sum = 0;
+    size_t matched = 0, j = 0;
+    for (const auto& p : poses) {
+      while (j + 1 < truth.size() && truth[j + 1].stamp_ns <= p.stamp_ns) ++j;
+      size_t k = j;
+      if (j + 1 < truth.size() && truth[j + 1].stamp_ns - p.stamp_ns < p.stamp_ns - truth[j].stamp_ns) k = j + 1;
+      if (truth.empty() || std::abs(truth[k].stamp_ns - p.stamp_ns) > 5000000) continue;
+      const double e = (p.p - truth[k].p).norm();
+      pose_sum += e;
+      x.pose_err_max = std::max(x.pose_err_max, e);
+      ++matched;
+    }
+    x.pose_err_mean = matched ? pose_sum / matched : 0;
+    for (size_t i = 1; i < truth.size(); ++i)
+      x.truth_max_gap = std::max(x.truth_max_gap, (truth[i].stamp_ns - truth[i - 1].stamp_ns) * 1e-9);
     x.hover_mean = truth.empty() ? 0 : sum / truth.size();
     {
       std::lock_guard<std::mutex> lock(watch.mutex);
@@ -389,12 +510,17 @@ Report run(BenchStack& s, const Options& o, const Limits& limits, const std::ato
       x.seq_gaps = watch.gaps;
       x.seq_backwards = watch.backwards;
       x.setpoint_writers = watch.last_seq.size();
+      x.setpoint_max_gap = watch.max_arrival_gap;
+      watch.max_arrival_gap = 0;
     }
     csv.write(x);
     if (o.log) {
-      std::fprintf(o.log, "[soak] t %7.1f s%s hover mean %5.1f max %5.1f um, setpoints %llu (gaps %llu)", x.t,
-                   x.t <= o.warmup ? " (warm-up)" : "", x.hover_mean * 1e6, x.hover_max * 1e6,
-                   static_cast<unsigned long long>(x.setpoints), static_cast<unsigned long long>(x.seq_gaps));
+      std::fprintf(o.log,
+                   "[soak] t %7.1f s%s hover mean %5.1f max %5.1f um, pose err max %5.1f um, setpoints %llu (gaps %llu), longest silence: "
+                   "truth %.0f ms, setpoints %.0f ms, machine %.0f ms",
+                   x.t, x.t <= o.warmup ? " (warm-up)" : "", x.hover_mean * 1e6, x.hover_max * 1e6, x.pose_err_max * 1e6,
+                   static_cast<unsigned long long>(x.setpoints), static_cast<unsigned long long>(x.seq_gaps),
+                   x.truth_max_gap * 1e3, x.setpoint_max_gap * 1e3, x.machine_stall * 1e3);
       for (const auto& [name, u] : x.usage)
         std::fprintf(o.log, " | %s rss %.0f kB fd %d thr %d shm %d/%.0f kB", name.c_str(), u.rss_kb, u.fds, u.threads,
                      u.shm_files, u.shm_kb);
@@ -424,6 +550,22 @@ Report run(BenchStack& s, const Options& o, const Limits& limits, const std::ato
       }
     }
   }
+  // The judged counters' movements after the warm-up, each excused if a machine stall ended shortly before it.
+  const double judged_from = t0_steady + o.warmup;
+  const std::vector<Stall> stalls = stall_watch.stalls();
+  for (const Stall& st : stalls)
+    if (st.end > judged_from) r.stalls.push_back(st);
+  {
+    std::lock_guard<std::mutex> lock(watch.mutex);
+    for (CounterEvent e : watch.events) {
+      if (e.t <= judged_from) continue;
+      for (const Stall& st : stalls)
+        e.excused = e.excused || (st.end <= e.t + 0.05 && st.end >= e.t - limits.attribution_window);
+      e.t -= t0_steady;  // from here on: since the hold began, as the samples
+      r.events.push_back(e);
+    }
+  }
+  for (Stall& st : r.stalls) st.start -= t0_steady, st.end -= t0_steady;
   r.growth = growthOf(r.samples, o.warmup);
   r.checks = judge(r, limits, s);
   return r;
@@ -455,6 +597,17 @@ void printSummary(const Report& r, FILE* out) {
   }
   std::fprintf(out, "[soak] hover after the warm-up: mean |p - goal| %.1f um over the windows, max %.1f um\n",
                n ? mean / n * 1e6 : 0.0, worst * 1e6);
+  double longest = 0;
+  for (const Stall& st : r.stalls) longest = std::max(longest, st.end - st.start);
+  std::fprintf(out, "[soak] machine stalls >= 40 ms after the warm-up (a pinned %s thread per CPU): %zu, longest %.0f ms\n",
+               r.stall_watch_realtime ? "SCHED_FIFO 90" : "(not real-time: FIFO refused)", r.stalls.size(), longest * 1e3);
+  size_t excused = 0;
+  for (const CounterEvent& e : r.events) excused += e.excused ? 1 : 0;
+  std::fprintf(out, "[soak] judged counters that moved after the warm-up: %zu, of them %zu within %.1f s after a stall\n",
+               r.events.size(), excused, r.attribution_window);
+  for (const CounterEvent& e : r.events)
+    std::fprintf(out, "[soak]   t %7.1f s %-14s %-40s +%llu%s\n", e.t, e.service.c_str(), e.counter.c_str(),
+                 static_cast<unsigned long long>(e.delta), e.excused ? "  (after a machine stall)" : "");
   for (const Check& c : r.checks)
     std::fprintf(out, "[soak] %-4s %-48s %s\n", c.pass ? "ok" : "FAIL", c.name.c_str(), c.detail.c_str());
   std::fprintf(out, "[soak] %s\n", r.passed() ? "PASSED" : "FAILED");

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <map>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "bench_stack.h"
@@ -33,6 +34,30 @@ struct ProcUsage {
 };
 ProcUsage readProcUsage(pid_t pid);
 
+// Stalls of the machine itself: one thread per CPU, pinned to it, SCHED_FIFO above every service where permitted,
+// sleeping 1 ms at a time; a wake-up later than `threshold` means that CPU ran nothing of ours for that long (no
+// service can delay such a thread; the hypervisor can). Recorded on the steady clock.
+struct Stall {
+  double start = 0, end = 0;  // [s] steady clock
+  int cpu = -1;
+};
+class StallWatch {
+ public:
+  explicit StallWatch(double threshold_s = 0.040);
+  ~StallWatch();  // stops
+  StallWatch(const StallWatch&) = delete;
+  StallWatch& operator=(const StallWatch&) = delete;
+  std::vector<Stall> stalls() const;
+  bool realtime() const { return realtime_; }  // every watcher runs SCHED_FIFO
+  int cpus() const { return static_cast<int>(threads_.size()); }
+
+ private:
+  struct Impl;
+  Impl* impl_;
+  std::vector<std::thread> threads_;
+  bool realtime_ = true;
+};
+
 struct Options {
   double seconds = 3600;  // [s] of hover in all, warm-up included
   double warmup = 60;     // [s] first-use allocations, pools and caches; not judged
@@ -47,6 +72,9 @@ struct Limits {
   int count_slack = 0;          // fds, threads, shm files: how many more the last third may show (see soak.cpp)
   double hover_bound = 50e-6;   // [m] max |p - goal| in every judged window (closed_loop_test.cpp's bound)
   uint64_t max_seq_gaps = 0;    // setpoints missing at this process's reader after warm-up
+  // A counter that moves within this long after a machine stall of >= the stall watch's threshold is the machine's
+  // (reported, not failed): health arrives at 1 Hz, so the stall and the count are up to a second and a bit apart.
+  double attribution_window = 2.5;  // [s]
 };
 
 // The services of the stack and the name each publishes health under.
@@ -64,6 +92,11 @@ struct Sample {
   std::map<std::string, size_t> counters_sent;   // how many counters that health carried (32 = at the bound)
   double hover_mean = 0, hover_max = 0;          // [m] |p - goal| over the window that ends here
   size_t truth_samples = 0;                      // ground-truth samples in the window
+  double truth_max_gap = 0;                      // [s] longest wall-clock gap between them (a stalled plant)
+  double setpoint_max_gap = 0;                   // [s] longest gap between setpoints arriving here, this window
+  double machine_stall = 0;                      // [s] longest stall of the machine (StallWatch) in the window
+  size_t poses = 0;                              // localized poses of swimmer1 in the window
+  double pose_err_mean = 0, pose_err_max = 0;    // [m] |pose - ground truth at the frame's instant|
   uint64_t setpoints = 0;                        // setpoints received so far (cumulative)
   uint64_t seq_gaps = 0;                         // setpoints missing by header.seq so far (cumulative)
   uint64_t seq_backwards = 0;                    // a seq not above that writer's last (cumulative)
@@ -71,6 +104,15 @@ struct Sample {
 };
 
 // One resource of one service after the warm-up: mean (and max) of the first and the last third of the samples.
+// A judged health counter (deadline_missed:*, liveliness_lost:*, the drive's stream/watchdog, the rejections) that
+// moved, as this process's health reader saw it, and whether a machine stall explains it.
+struct CounterEvent {
+  double t = 0;  // [s] steady clock, when the health carrying it arrived
+  std::string service, counter;
+  uint64_t delta = 0;
+  bool excused = false;  // a machine stall ended within Limits::attribution_window before it
+};
+
 struct Growth {
   std::string service, resource;
   bool count = false;  // an integer resource (fds, threads, shm files), judged on the max of each third
@@ -91,6 +133,10 @@ struct Report {
   std::vector<Sample> samples;
   std::vector<Growth> growth;
   std::map<std::string, std::map<std::string, uint64_t>> counter_delta;  // after warm-up, per health name
+  std::vector<CounterEvent> events;        // judged counters that moved after the warm-up
+  std::vector<Stall> stalls;               // machine stalls after the warm-up
+  bool stall_watch_realtime = false;
+  double attribution_window = 0;           // [s] Limits::attribution_window of the run
   std::vector<Check> checks;
   bool interrupted = false;
   bool passed() const;
