@@ -209,14 +209,16 @@ endif()
 
 # Soak (issue 12, docs/reliability.md "Soak"): the paced closed-loop hover for ROTAMAG_SOAK_SECONDS (default 300),
 # each service's RSS, fds, threads and mapped shm flat, no missed deadline, no setpoint missing (the hour is
-# tests/benchmarks/bench_soak). Paced: it takes turns with the other stacks.
+# tests/benchmarks/bench_soak). Paced for 5 min and judged on every missed deadline: it runs alone (RUN_SERIAL).
+# Beside other stacks the simulated plant (a normal-priority process that renders both cameras) starves, its
+# frames stop for > 0.5 s and the planner stops the loop by design (measured; docs/reliability.md "Soak").
 if(TARGET rotamag-localization)
   add_executable(integration_soak soak_test.cpp)
   target_link_libraries(integration_soak PRIVATE rotamag_test_support GTest::gtest_main)
   add_dependencies(integration_soak rotamag-plant-sim rotamag-coil-drive rotamag-field-planner rotamag-localization)
   rotamag_integration_test(integration_soak Soak.ResourcesFlatNoMissedDeadlinesNoDroppedSetpoints)
   set_tests_properties(integration_soak.Soak.ResourcesFlatNoMissedDeadlinesNoDroppedSetpoints PROPERTIES
-                       RESOURCE_LOCK stack TIMEOUT 600)
+                       RESOURCE_LOCK stack TIMEOUT 600 RUN_SERIAL TRUE COST 1000)
 endif()
 
 # DDS-Security (issue 11, docs/security.md): intruders judged at the plant and the drive, roles, the closed loop under

@@ -1,7 +1,9 @@
 // Issue 12's soak, the suite's 5 minutes of it (the hour is tests/benchmarks/bench_soak.cpp, the same code:
 // support/soak.{h,cpp}). A paced closed-loop hover (plant with cameras, localization, planner, coil drive; wall
 // clock, as on a rig); every 10 s each service process is sampled by its PID. After a 60 s warm-up:
-//   - VmRSS and the mapped /dev/shm size of every service grow < 1 % (the last third's mean over the first third's);
+//   - resident memory less its shared-memory pages (VmRSS - RssShmem) and the mapped /dev/shm size of every service
+//     grow < 1 % (the last third's mean over the first third's; RssShmem grows while the SHM ring first touches its
+//     segments, bounded by their mapped size: support/soak.cpp);
 //   - open fds, threads and mapped /dev/shm files do not grow at all (the last third's max over the first third's);
 //   - no deadline_missed:* or liveliness_lost:* counter moves on any service's health, nor the drive's
 //     stream_expired / watchdog_trips / inbox_dropped / rejected_setpoints, nor the planner's rejections;
@@ -56,6 +58,6 @@ TEST(Soak, ResourcesFlatNoMissedDeadlinesNoDroppedSetpoints) {
   // The judged span really is what was asked for (every sample taken, none lost to a stalled loop).
   ASSERT_FALSE(r.samples.empty());
   EXPECT_GT(r.samples.back().t, o.seconds - 1.0);
-  EXPECT_GE(r.growth.size(), 4u * 7u) << "a service had fewer than 3 readable samples";
+  EXPECT_GE(r.growth.size(), 4u * 8u) << "a service had fewer than 3 readable samples";
   if (::testing::Test::HasFailure()) std::printf("%s\n", s.logs().c_str());
 }

@@ -261,6 +261,7 @@ std::vector<Growth> growthOf(const std::vector<Sample>& samples, double warmup) 
   };
   static const Resource resources[] = {
       {"rss_kb", false, [](const ProcUsage& u) { return u.rss_kb; }},
+      {"rss_noshm_kb", false, [](const ProcUsage& u) { return u.rss_kb - u.rss_shmem_kb; }},
       {"rss_anon_kb", false, [](const ProcUsage& u) { return u.rss_anon_kb; }},
       {"rss_shmem_kb", false, [](const ProcUsage& u) { return u.rss_shmem_kb; }},
       {"shm_kb", false, [](const ProcUsage& u) { return u.shm_kb; }},
@@ -318,7 +319,10 @@ std::vector<Check> judge(const Report& r, const Limits& limits, BenchStack& s) {
 
   // Resources: RSS and mapped shm in percent; the counts in absolute terms.
   for (const Growth& g : r.growth) {
-    if (g.resource == "rss_anon_kb" || g.resource == "rss_shmem_kb") continue;  // parts of rss_kb, shown only
+    // Resident memory is judged without its shared-memory pages (RssAnon + RssFile): RssShmem grows in steps as the
+    // SHM transport's ring first reaches each page of a segment (measured: the plant 8.6 -> 10.7 MB over 10 min,
+    // RssAnon flat), bounded by the mapped segments, whose size is judged flat below. VmRSS is shown beside it.
+    if (g.resource == "rss_kb" || g.resource == "rss_anon_kb" || g.resource == "rss_shmem_kb") continue;
     Check c;
     c.name = g.service + " " + g.resource;
     if (g.count) {

@@ -68,7 +68,7 @@ struct Options {
 
 // What is judged, and how much slack each criterion gets.
 struct Limits {
-  double growth_pct = 1.0;      // RSS and mapped shm size: the last third's mean over the first third's
+  double growth_pct = 1.0;      // RSS less its shm pages, mapped shm size: the last third's mean over the first's
   int count_slack = 0;          // fds, threads, shm files: how many more the last third may show (see soak.cpp)
   double hover_bound = 50e-6;   // [m] max |p - goal| in every judged window (closed_loop_test.cpp's bound)
   uint64_t max_seq_gaps = 0;    // setpoints missing at this process's reader after warm-up
