@@ -139,6 +139,8 @@ double steadyNow() {
 }
 
 bool judgedCounter(const std::string& service, const std::string& c) {
+  const auto& all = services();
+  if (std::none_of(all.begin(), all.end(), [&](const Service& s) { return s.health_name == service; })) return false;
   if (startsWith(c, "deadline_missed:") || startsWith(c, "liveliness_lost:")) return true;
   const auto it = mustStayCounters().find(service);
   return it != mustStayCounters().end() && std::find(it->second.begin(), it->second.end(), c) != it->second.end();
