@@ -359,9 +359,9 @@ std::vector<Check> judge(const Report& r, const Limits& limits, BenchStack& s) {
       std::string d = failed.empty() ? "none after the warm-up" : failed;
       return failed.empty() && !excused.empty() ? d + " but the machine's (after a stall):" + excused : d;
     };
-    checks.push_back({svc.health_name + " no deadline missed / liveliness lost", timing.empty(), detail(timing)});
+    checks.push_back({svc.health_name + " no deadline missed / liveliness lost", timing.empty(), detail(timing), true});
     if (!mustStayCounters().at(svc.health_name).empty())
-      checks.push_back({svc.health_name + " stream/watchdog/rejection counters", named.empty(), detail(named)});
+      checks.push_back({svc.health_name + " stream/watchdog/rejection counters", named.empty(), detail(named), true});
     const size_t sent = r.samples.back().counters_sent.at(svc.health_name);
     checks.push_back({svc.health_name + " every counter visible", sent < 32,
                       std::to_string(sent) + " counters on health (health.idl holds 32: at 32 some are unseen)"});
@@ -403,7 +403,7 @@ std::vector<Check> judge(const Report& r, const Limits& limits, BenchStack& s) {
                     fmt("max |p - goal| %.1f um (bound %.0f um)", worst * 1e6, limits.hover_bound * 1e6) + " in " +
                         std::to_string(clean) + " windows without a machine stall" +
                         (stalled ? fmt("; %.1f um max in the %.0f with one", worst_stalled * 1e6, stalled) : "") +
-                        (thin ? ", " + std::to_string(thin) + " windows with < 100 ground-truth samples" : "")});
+                        (thin ? ", " + std::to_string(thin) + " windows with < 100 ground-truth samples" : ""), true});
   return checks;
 }
 

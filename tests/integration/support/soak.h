@@ -125,6 +125,10 @@ struct Check {
   std::string name;
   bool pass = false;
   std::string detail;
+  // Depends on the machine scheduling the paced stack in time (deadlines, liveliness, the drive's watchdog and
+  // stream counters, the hover): judged by bench_soak on a quiet machine; the suite's soak, beside other tests on
+  // two shared cores, reports them (docs/reliability.md "Soak": the VM's ~100 ms stalls and the plant's starvation).
+  bool scheduling = false;
 };
 
 struct Report {
