@@ -70,11 +70,7 @@ int main(int argc, char** argv) {
               std::getenv("ROTAMAG_DOMAIN_ID"), o.seconds, o.warmup, o.period, o.out_dir.c_str());
   int rc = 1;
   try {
-    StackOptions so;
-    so.name = "bench_soak";
-    so.sim_clock = false;  // paced, as on a rig
-    so.start_localization = true;
-    BenchStack s(so);
+    BenchStack s(soak::stackOptions("bench_soak"));
     s.waitReady(30.0);
     const soak::Report r = soak::run(s, o, {}, &g_stop);
     soak::printSummary(r, stdout);

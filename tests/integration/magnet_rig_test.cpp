@@ -54,6 +54,28 @@ msg::MagnetTask rollTask(const Vec3& direction, double spin_rate) {
   return t;
 }
 
+// The planner's-loss cases: the magnet rolls the sphere +x at 1 rad/s for 5 s, then the planner is SIGKILLed.
+// False if the drive was not running a spin when the kill came.
+bool rollThenKillThePlanner(MagnetStack& stack) {
+  stack.waitReady();
+  stack.sendTask(rollTask(Vec3::UnitX(), 1.0));
+  stack.advance(5.0);
+  const auto d = stack.latestDrive();
+  if (!(d && !d->retracting() && d->spin_rate() > 0.5)) return false;
+  stack.planner()->kill9();
+  return true;
+}
+
+// Advances up to 20 s of model time until the drive reports the magnet at the retract point.
+bool waitAtRetract(MagnetStack& stack) {
+  for (int i = 0; i < 200; ++i) {
+    stack.advance(0.1);
+    const auto d = stack.latestDrive();
+    if (d && d->at_retract()) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 // Fig.6(a)/7(a) with the sphere: the magnet held 15 cm above, the field turning about z x v. A sphere rolling
@@ -133,29 +155,18 @@ TEST(MagnetRig, TrajectoryDetourKeepsTheFieldAxisAndTheSpeed) {
 // magnet ends there, still.
 TEST(MagnetRig, PlannerKilledDriveRetracts) {
   MagnetStack stack({"magnet_rig_planner_killed"});
-  stack.waitReady();
-  stack.sendTask(rollTask(Vec3::UnitX(), 1.0));
-  stack.advance(5.0);
-  auto d = stack.latestDrive();
-  ASSERT_TRUE(d && !d->retracting() && d->spin_rate() > 0.5) << stack.logs();
-  stack.planner()->kill9();
+  ASSERT_TRUE(rollThenKillThePlanner(stack)) << stack.logs();
   const double killed = stack.now();
   double retracting_after = -1;
   for (int i = 0; i < 300 && retracting_after < 0; ++i) {
     stack.advance(0.01);
-    d = stack.latestDrive();
+    const auto d = stack.latestDrive();
     if (d && d->retracting()) retracting_after = stack.now() - killed;
   }
   std::printf("planner killed: retracting after %.3f s of model time\n", retracting_after);
   ASSERT_GT(retracting_after, 0) << stack.logs();
   EXPECT_LT(retracting_after, 0.08 + 0.2);  // the watchdog plus the status period and a setpoint's age
-  bool at_retract = false;
-  for (int i = 0; i < 200 && !at_retract; ++i) {
-    stack.advance(0.1);
-    d = stack.latestDrive();
-    at_retract = d && d->at_retract();
-  }
-  EXPECT_TRUE(at_retract) << stack.logs();
+  EXPECT_TRUE(waitAtRetract(stack)) << stack.logs();
   const auto last = stack.latest();
   ASSERT_TRUE(last);
   EXPECT_EQ(last->spin_rate, 0.0);
@@ -280,12 +291,7 @@ TEST(MagnetRig, LateralLawForceMatchesTheSpinLaw) {
 TEST(MagnetRig, RetractSpinsFarAboveStepOutAndTheMeanForceVanishes) {
   constexpr double kRetractSpin = 125.0;  // deploy/config/motor_drive.yaml retract.spin_rate
   MagnetStack stack({"magnet_rig_retract_spin"});
-  stack.waitReady();
-  stack.sendTask(rollTask(Vec3::UnitX(), 1.0));
-  stack.advance(5.0);
-  auto d = stack.latestDrive();
-  ASSERT_TRUE(d && !d->retracting() && d->spin_rate() > 0.5) << stack.logs();
-  stack.planner()->kill9();
+  ASSERT_TRUE(rollThenKillThePlanner(stack)) << stack.logs();
   const auto rec = stack.record(2.0);  // the watchdog (0.08 s), the spin-up (~0.25 s) and the first of the rise
   ASSERT_GT(rec.size(), 200u) << stack.logs();
   // The window: from the sample where the spin is up to whole revolutions later (as many as the record holds).
@@ -318,13 +324,7 @@ TEST(MagnetRig, RetractSpinsFarAboveStepOutAndTheMeanForceVanishes) {
   EXPECT_LT(mean_force.norm(), 0.1 * mean_aligned) << "the mean force did not vanish (ch.4 eq 22)";
   EXPECT_LT(travel, 2 * kRadius) << "the sphere was dragged along";
   // Then the retract point, and the spin stops there.
-  bool at_retract = false;
-  for (int i = 0; i < 200 && !at_retract; ++i) {
-    stack.advance(0.1);
-    d = stack.latestDrive();
-    at_retract = d && d->at_retract();
-  }
-  EXPECT_TRUE(at_retract) << stack.logs();
+  EXPECT_TRUE(waitAtRetract(stack)) << stack.logs();
   const auto last = stack.latest();
   ASSERT_TRUE(last);
   EXPECT_EQ(last->spin_rate, 0.0);

@@ -41,11 +41,7 @@ double soakSeconds() {
 }  // namespace
 
 TEST(Soak, ResourcesFlatAndNoSetpointLost) {
-  StackOptions so;
-  so.name = "soak";
-  so.sim_clock = false;  // paced, as on a rig
-  so.start_localization = true;
-  BenchStack s(so);
+  BenchStack s(soak::stackOptions("soak"));
   s.waitReady(30.0);
 
   soak::Options o;

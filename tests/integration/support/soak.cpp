@@ -407,6 +407,14 @@ std::vector<Check> judge(const Report& r, const Limits& limits, BenchStack& s) {
   return checks;
 }
 
+StackOptions stackOptions(const std::string& name) {
+  StackOptions so;
+  so.name = name;
+  so.sim_clock = false;  // paced, as on a rig
+  so.start_localization = true;
+  return so;
+}
+
 Report run(BenchStack& s, const Options& o, const Limits& limits, const std::atomic<bool>* stop) {
   if (!(o.period > 0) || !(o.seconds > 0) || o.warmup < 0) throw std::invalid_argument("soak: bad options");
   Report r;

@@ -148,6 +148,8 @@ struct Report {
 
 // Holds swimmer1 where it is (BenchStack `s`: paced, with localization, waitReady() done) and soaks. `stop`, if
 // given, ends the run early (the report then covers what was sampled).
+// The soaked stack: the paced closed-loop bench (wall clock, as on a rig) with cameras and the localization.
+StackOptions stackOptions(const std::string& name);
 Report run(BenchStack& s, const Options& o, const Limits& limits = {}, const std::atomic<bool>* stop = nullptr);
 
 // The growth rows, counters and checks of `r` (computed by run()); exposed so that a test can judge a report.

@@ -194,15 +194,15 @@ MotorDriveConfig loadMotorDriveConfig(const std::string& path) {
     c.device_workspace_max = r.vec3(n, k, "device_max", c.device_workspace_max);
     c.min_clearance = r.number(n, k, "min_clearance", c.min_clearance);
   }
+  // Unset: as fast as the motor may spin (the farther above step-out, the smaller the mean force, ch.4 eq 22).
+  c.retract_spin_rate = c.max_spin_rate;
   if (r.has(root, "retract")) {
     const YAML::Node n = root["retract"];
     r.onlyKeys(n, "retract", {"position", "rotation_axis", "spin_rate"});
     c.retract_position = r.vec3(n, "retract", "position", c.retract_position);
     c.initial_rotation_axis = r.vec3(n, "retract", "rotation_axis", c.initial_rotation_axis);
+    c.retract_spin_rate = r.number(n, "retract", "spin_rate", c.retract_spin_rate);
   }
-  // Unset: as fast as the motor may spin (the farther above step-out, the smaller the mean force, ch.4 eq 22).
-  c.retract_spin_rate = r.has(root, "retract") ? r.number(root["retract"], "retract", "spin_rate", c.max_spin_rate)
-                                               : c.max_spin_rate;
   if (r.has(root, "stream")) {
     const YAML::Node n = root["stream"];
     r.onlyKeys(n, "stream", {"horizon", "period"});

@@ -44,7 +44,7 @@ struct MotorDriveConfig {
   // never backs away from the device as a stopped, attracting magnet. 0 = brake at once (the magnet stops where it
   // is and rises still).
   Vec3 retract_position{0.0, 0.0, 0.28};
-  double retract_spin_rate = 2 * kPi * 20;  // [rad/s] |Omega| while retracting; <= max_spin_rate
+  double retract_spin_rate = max_spin_rate;  // [rad/s] |Omega| while retracting; <= max_spin_rate
   Vec3 initial_rotation_axis = Vec3::UnitX();  // world spin axis at start (the holder's pose at the retract point)
 
   // Streamed output (docs/drive.md "Streamed output"), with a port that plays schedules (the sim port): every
